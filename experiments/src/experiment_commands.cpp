@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "catalog.hpp"
@@ -17,8 +18,10 @@
 #include "flume.hpp"
 #include "io/error.hpp"
 #include "io/h5.hpp"
+#include "process.hpp"
 #include "run.hpp"
 #include "slurm.hpp"
+#include "tradeoff.hpp"
 
 namespace bb {
 
@@ -40,18 +43,21 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
         ->check(bb::cli::positive());
     cmd->add_flag("!--no-early-stop", o.early_stop,
                   "run to the horizon instead of stopping once the flow has left or stopped");
+    cmd->add_option("--periods", o.periods,
+                    "override the simulated width in 0.1 m baffle periods (1-3)")
+        ->check(CLI::Range(1, 3));
+    cmd->add_option("--skin", o.skin, "override the Verlet skin (smallest-particle diameters)")
+        ->check(bb::cli::positive());
+    cmd->add_option("--sample-interval", o.sample_interval,
+                    "override the probe sampling interval (s)")
+        ->check(bb::cli::positive());
+    cmd->add_option("--young-floor", o.young_floor,
+                    "override the lowest softened modulus (Pa) of a softened profile")
+        ->check(bb::cli::positive());
+    cmd->add_option("--seed", o.seed, "packing seed (another realisation of the same case)")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--out", o.out_dir, "results folder (default: results)");
     cmd->add_option("--cache", o.cache_dir, "settled-packing cache folder (default: cache)");
-}
-
-std::string self_exe() {
-    std::error_code ec;
-    std::string p = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-    // A rebuilt binary leaves the running one as "<path> (deleted)": run the new one.
-    const std::string gone = " (deleted)";
-    if (p.size() > gone.size() && p.compare(p.size() - gone.size(), gone.size(), gone) == 0)
-        p.resize(p.size() - gone.size());
-    return ec || p.empty() ? "bafflebench" : p;
 }
 
 double summary_value(const std::string& path, const char* key) {
@@ -220,41 +226,11 @@ void register_experiment_commands(CLI::App& app) {
         std::map<std::string, std::chrono::steady_clock::time_point> started;
         size_t next = 0;
         auto launch = [&](const Case* c) {
-            std::vector<std::string> args = {self_exe(),
-                                             "run",
-                                             c->name,
-                                             "--fidelity",
-                                             so->fidelity,
-                                             "--threads",
-                                             std::to_string(threads),
-                                             "--out",
-                                             so->out_dir,
-                                             "--cache",
-                                             so->cache_dir};
-            if (so->dt > 0) args.insert(args.end(), {"--dt", std::to_string(so->dt)});
-            if (so->young > 0)
-                args.insert(args.end(), {"--young-modulus", std::to_string(so->young)});
-            if (so->force_dt) args.push_back("--force-dt");
-            if (so->max_time > 0)
-                args.insert(args.end(), {"--max-time", std::to_string(so->max_time)});
-            if (!so->early_stop) args.push_back("--no-early-stop");
+            RunOptions child = *so;
+            child.threads = threads;
             const std::string log =
                 (std::filesystem::path(so->out_dir) / (c->name + ".log")).string();
-            std::filesystem::create_directories(so->out_dir);
-            std::fflush(stdout);
-            pid_t pid = fork();
-            if (pid == 0) {
-                FILE* lf = std::fopen(log.c_str(), "w");
-                if (lf) {
-                    dup2(fileno(lf), 1);
-                    dup2(fileno(lf), 2);
-                }
-                std::vector<char*> argv;
-                for (auto& a : args) argv.push_back(a.data());
-                argv.push_back(nullptr);
-                execv(argv[0], argv.data());
-                _exit(127);
-            }
+            const pid_t pid = spawn_logged(run_command_line(c->name, child), log);
             running[pid] = c;
             started[c->name] = std::chrono::steady_clock::now();
             std::printf("  started %s (log %s)\n", c->name.c_str(), log.c_str());
@@ -296,6 +272,151 @@ void register_experiment_commands(CLI::App& app) {
         if (failed)
             throw UserError(std::to_string(failed) + " case(s) failed; their logs are in " +
                             so->out_dir);
+    });
+
+    // tradeoff
+    auto* trade = app.add_subcommand(
+        "tradeoff",
+        "Speed against accuracy: run the ladders of experiments/tradeoff/ladders.json (stiffness, "
+        "time step, width, skin, sampling, realisation, profiles) on a case, compare each rung "
+        "with the reference and write results/tradeoff/<case>/tradeoff.json; resumes like sweep.");
+    struct TradeOpts {
+        std::vector<std::string> cases, rungs, ladders;
+        int jobs = 0, threads = 1;
+        std::string out = "results/tradeoff", cache = "cache";
+        bool list = false, collect_only = false;
+    };
+    auto to = std::make_shared<TradeOpts>();
+    trade->add_option("--case", to->cases, "case(s) (default: the ladder file's cases)");
+    trade->add_option("--rung", to->rungs, "only these rungs (names as in --list)");
+    trade->add_option("--ladder", to->ladders,
+                      "only these ladders: reference young dt width skin sampling realisation end "
+                      "profile");
+    trade->add_option("--jobs", to->jobs, "rungs run at once (default: cores / threads)")
+        ->check(bb::cli::positive());
+    trade->add_option("--threads-per-job", to->threads, "threads per rung (default 1)")
+        ->check(bb::cli::positive());
+    trade->add_option("--out", to->out, "trade-study folder (default: results/tradeoff)");
+    trade->add_option("--cache", to->cache, "settled-packing cache folder (default: cache)");
+    trade->add_flag("--list", to->list, "print the rungs, their settings and status; run nothing");
+    trade->add_flag("--collect-only", to->collect_only,
+                    "run nothing: compare the rungs that have results and write tradeoff.json");
+    trade->callback([to]() {
+        const Ladders L = load_ladders();
+        std::vector<const Case*> cases;
+        for (const auto& n : to->cases.empty() ? L.cases : to->cases)
+            cases.push_back(&find_case(n));
+        std::vector<const Rung*> rungs;
+        for (const auto& n : to->rungs) rungs.push_back(&L.rung(n));
+        std::set<std::string> ladders;
+        for (const auto& r : L.rungs) ladders.insert(r.ladder);
+        for (const auto& l : to->ladders)
+            if (!ladders.count(l)) throw UserError("unknown ladder '" + l + "'");
+        if (rungs.empty())
+            for (const auto& r : L.rungs)
+                if (to->ladders.empty() ||
+                    std::count(to->ladders.begin(), to->ladders.end(), r.ladder))
+                    rungs.push_back(&r);
+        // The queue: (case, rung) pairs without a current result, costliest first.
+        struct Job {
+            const Case* c;
+            const Rung* r;
+            RunOptions o;
+            double cost;
+            std::string packing;
+        };
+        std::vector<Job> queue;
+        for (const Case* c : cases)
+            for (const Rung* r : rungs) {
+                RunOptions o = rung_options(*r, *c, to->out, to->cache, to->threads);
+                const Fidelity f = fidelity_for(o);
+                const std::string path = result_path(o.out_dir, c->name);
+                if (result_is_current(path, *c, f)) continue;
+                double n = 0;
+                for (const auto& sp : c->mix) {
+                    const double rr = 0.5 * sp.diameter;
+                    n += flume::kPaperMass * f.width() / flume::kPaperWidth * sp.mass_fraction /
+                         (flume::kDensity * 4.0 / 3.0 * M_PI * rr * rr * rr);
+                }
+                const double horizon = f.early_stop ? 2.5 : f.max_time;  // typical flow time
+                queue.push_back(
+                    {c, r, o, n * horizon / f.time_step(), packing_path(*c, f, to->cache)});
+            }
+        std::stable_sort(queue.begin(), queue.end(),
+                         [](const Job& a, const Job& b) { return a.cost > b.cost; });
+        double total = 0;
+        for (const auto& j : queue) total += j.cost;
+        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+        const int jobs =
+            to->jobs > 0 ? to->jobs : std::max(1, static_cast<int>(cores) / to->threads);
+        std::printf(
+            "tradeoff: %zu case(s) x %zu rung(s); %zu to run, ~%.2e particle-steps "
+            "(~%.1f h at 8e6 particle-steps/s per thread, %d at once)\n",
+            cases.size(), rungs.size(), queue.size(), total,
+            total / (8e6 * to->threads * jobs) / 3600, jobs);
+        if (to->list) {
+            for (const Case* c : cases) {
+                std::printf("\n%s\n", c->name.c_str());
+                for (const Rung* r : rungs) {
+                    const RunOptions o = rung_options(*r, *c, to->out, to->cache, to->threads);
+                    const Fidelity f = fidelity_for(o);
+                    const bool cur = result_is_current(result_path(o.out_dir, c->name), *c, f);
+                    std::printf("  %-12s %-11s E %8.3g Pa  dt %9.3g s  %d period(s)  %-9s %s\n",
+                                r->name.c_str(), r->ladder.c_str(), 50e9 * f.young_factor(),
+                                f.time_step(), f.periods, cur ? "current" : "to run",
+                                r->label.c_str());
+                }
+            }
+            return;
+        }
+        if (!to->collect_only) {
+            std::map<pid_t, size_t> running;
+            std::vector<bool> started(queue.size(), false);
+            int failed = 0;
+            auto busy_packing = [&](const Job& j) {
+                if (std::filesystem::exists(j.packing)) return false;
+                for (const auto& [pid, k] : running)
+                    if (queue[k].packing == j.packing) return true;
+                return false;
+            };
+            for (;;) {
+                // Start what may start: a rung waits while another builds its packing.
+                for (size_t k = 0; k < queue.size() && static_cast<int>(running.size()) < jobs; ++k)
+                    if (!started[k] && !busy_packing(queue[k])) {
+                        const Job& j = queue[k];
+                        const std::string log =
+                            (std::filesystem::path(j.o.out_dir) / (j.c->name + ".log")).string();
+                        running[spawn_logged(run_command_line(j.c->name, j.o), log)] = k;
+                        started[k] = true;
+                        std::printf("  started %s / %s (log %s)\n", j.c->name.c_str(),
+                                    j.r->name.c_str(), log.c_str());
+                        std::fflush(stdout);
+                    }
+                if (running.empty()) break;
+                int st = 0;
+                const pid_t pid = wait(&st);
+                if (pid < 0) break;
+                const auto it = running.find(pid);
+                if (it == running.end()) continue;
+                const Job& j = queue[it->second];
+                running.erase(it);
+                const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+                failed += !ok;
+                std::printf("  %s %s / %s\n", ok ? "finished" : "FAILED (see its log)",
+                            j.c->name.c_str(), j.r->name.c_str());
+                std::fflush(stdout);
+            }
+            if (failed) std::printf("%d rung(s) failed; they read \"failed\" below\n", failed);
+        }
+        for (const Case* c : cases) {
+            const json::Value t = collect_tradeoff(L, *c, to->out, to->cache);
+            const std::string path =
+                (std::filesystem::path(to->out) / c->name / "tradeoff.json").string();
+            std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+            json::write_file(path + ".part", t);
+            std::filesystem::rename(path + ".part", path);
+            std::printf("\n%s\nwrote %s\n", tradeoff_table(t).c_str(), path.c_str());
+        }
     });
 }
 

@@ -12,29 +12,32 @@ double Fidelity::young_factor() const {
     return young_override > 0 ? young_override / 50e9 : young_scale;
 }
 
-double Fidelity::time_step() const {
-    if (dt_override > 0) return dt_override;
-    return dt / std::sqrt(young_factor());
-}
+double Fidelity::nominal_time_step() const { return dt / std::sqrt(young_factor()); }
+
+double Fidelity::time_step() const { return dt_override > 0 ? dt_override : nominal_time_step(); }
 
 json::Value Fidelity::to_json() const {
-    return json::Object{{"name", name},
-                        {"young_scale", young_scale},
-                        {"young_floor", young_floor},
-                        {"dt", dt},
-                        {"periods", periods},
-                        {"sample_interval", sample_interval},
-                        {"skin_diameters", skin_diameters},
-                        {"max_time", max_time},
-                        {"settle_max_time", settle_max_time},
-                        {"mass_scale", mass_scale},
-                        {"measured_error", measured_error},
-                        {"dt_override", dt_override},
-                        {"young_override", young_override},
-                        {"force_dt", force_dt},
-                        {"early_stop", early_stop},
-                        {"effective_dt", time_step()},
-                        {"effective_young_factor", young_factor()}};
+    json::Value j = json::Object{{"name", name},
+                                 {"young_scale", young_scale},
+                                 {"young_floor", young_floor},
+                                 {"dt", dt},
+                                 {"periods", periods},
+                                 {"sample_interval", sample_interval},
+                                 {"skin_diameters", skin_diameters},
+                                 {"max_time", max_time},
+                                 {"settle_max_time", settle_max_time},
+                                 {"mass_scale", mass_scale},
+                                 {"seed", seed},
+                                 {"measured_error", measured_error},
+                                 {"dt_override", dt_override},
+                                 {"young_override", young_override},
+                                 {"force_dt", force_dt},
+                                 {"early_stop", early_stop},
+                                 {"effective_dt", time_step()},
+                                 {"effective_young_factor", young_factor()}};
+    // Written only when set, so that adding the override left older results current.
+    if (skin_override > 0) j.object_mut()["skin_override"] = skin_override;
+    return j;
 }
 
 Fidelity load_fidelity(const std::string& name) {

@@ -13,20 +13,26 @@ struct Fidelity {
     double dt = 1e-6;        // time step at young_scale = 1; scaled by 1/sqrt(young_scale)
     int periods = 3;         // simulated width in baffle periods (0.1 m each)
     double sample_interval = 1e-3;
-    double skin_diameters = 0.1;  // Verlet skin in smallest-particle diameters
+    double skin_diameters = 0.1;  // Verlet skin in smallest-particle diameters (packing and run)
     double max_time = 6;          // hard stop (s after gate opening)
     double settle_max_time = 1.5;
     double mass_scale = 1;  // test profiles only
+    int seed = 1;  // random seed of the packing's start (another seed: another realisation)
     std::string measured_error;
     // Overrides (NaN/0 when not set), recorded in the results file.
     double dt_override = 0;
     double young_override = 0;  // particle Young's modulus (Pa); walls scale with it
+    double skin_override = 0;   // the run's skin only: the packing keeps the profile's
     bool force_dt = false;
     bool early_stop = true;  // the stated end criterion (off: run to max_time)
 
     double young_factor() const;  // effective multiplier on Table 1's moduli
     double time_step() const;     // effective Δt
+    // Δt at this stiffness without the user's Δt override: the settled packing is always prepared
+    // with it, so a Δt study changes the run and shares the packing.
+    double nominal_time_step() const;
     double width() const { return 0.1 * periods; }
+    double run_skin_diameters() const { return skin_override > 0 ? skin_override : skin_diameters; }
     json::Value to_json() const;
 };
 

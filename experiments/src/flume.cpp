@@ -52,17 +52,29 @@ std::string packing_key(const Case& c, const Fidelity& f) {
     }
     std::snprintf(buf, sizeof buf,
                   "prep=%d mix=%s periods=%d mass_scale=%.6g young=%.6g dt=%.6g skin=%.6g "
-                  "settle_max=%.6g seed=1",
+                  "settle_max=%.6g seed=%d",
                   kPrepVersion, mix.c_str(), f.periods, f.mass_scale, f.young_factor(),
-                  f.time_step(), f.skin_diameters, f.settle_max_time);
-    return buf;
+                  f.nominal_time_step(), f.skin_diameters, f.settle_max_time, f.seed);
+    std::string key = buf;
+    // The packing touches particles and the flume's walls: the floor matters only where it lifts
+    // one of their moduli.
+    int mp, mf, mb;
+    const engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
+    const engine::MaterialTable bare = table1_materials(f.young_factor(), 0, mp, mf, mb);
+    for (int m : {mp, mf})
+        if (mt.material(m).young != bare.material(m).young) {
+            std::snprintf(buf, sizeof buf, " %s_young=%.6g", mt.material(m).name.c_str(),
+                          mt.material(m).young);
+            key += buf;
+        }
+    return key;
 }
 
 Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose) {
     int mp, mf, mb;
     engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
     engine::SimulationConfig cfg;
-    cfg.dt = f.time_step();
+    cfg.dt = f.nominal_time_step();
     cfg.gravity = {0, 0, -9.81};
     cfg.skin = f.skin_diameters * c.min_diameter();
     cfg.threads = threads;
@@ -84,7 +96,7 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
         const long n = std::lround(mass * c.mix[k].mass_fraction / m1);
         species.insert(species.end(), static_cast<size_t>(n), static_cast<int>(k));
     }
-    std::mt19937_64 rng(1);
+    std::mt19937_64 rng(static_cast<unsigned long>(f.seed));
     std::shuffle(species.begin(), species.end(), rng);
     // A loose, disordered start without overlap: lattice sites 1.2 × the largest diameter apart,
     // each sphere moved by up to ±0.08 site spacings in x, y and z (2 × 0.08 × 1.2 d < 0.2 d: no
@@ -150,12 +162,16 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
 }
 }  // namespace
 
+std::string packing_path(const Case& c, const Fidelity& f, const std::string& cache_dir) {
+    return (std::filesystem::path(cache_dir) /
+            ("packing-" + c.size_key() + "-" + hash_hex(packing_key(c, f)) + ".h5"))
+        .string();
+}
+
 Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
                         bool verbose) {
     const std::string key = packing_key(c, f);
-    const std::string path = (std::filesystem::path(cache_dir) /
-                              ("packing-" + c.size_key() + "-" + hash_hex(key) + ".h5"))
-                                 .string();
+    const std::string path = packing_path(c, f, cache_dir);
     if (std::filesystem::exists(path)) {
         try {
             h5::File file = h5::File::open(path);

@@ -50,6 +50,8 @@ struct Packing {
 
 // Loads the packing from the cache (cache/packing-<size>-<hash>.h5) or makes it and caches it.
 // A cache file whose stored key differs, or that is incomplete, is never used.
+// The cache file the packing of (c, f) is stored in.
+std::string packing_path(const Case& c, const Fidelity& f, const std::string& cache_dir);
 Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
                         bool verbose);
 

@@ -124,7 +124,6 @@ void summarise(const Case& c, const Fidelity& f, RunRecord& r) {
     (void)f;
 }
 
-namespace {
 std::string machine() {
     char host[256] = {0};
     gethostname(host, sizeof host - 1);
@@ -137,7 +136,6 @@ std::string now_utc() {
     std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
     return b;
 }
-}  // namespace
 
 void write_results(const std::string& path, const Case& c, const Fidelity& f, const RunRecord& r) {
     h5::AtomicFile out(path);

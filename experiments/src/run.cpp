@@ -36,8 +36,11 @@ constexpr double kRunupPercentile = 0.99;
 }  // namespace
 
 std::string parameter_key(const Case& c, const Fidelity& f) {
+    // measured_error is documentation: updating it must not make results stale.
+    json::Value fj = f.to_json();
+    fj.object_mut().erase("measured_error");
     return "case=" + c.name + " probes=" + std::to_string(kProbeVersion) +
-           " fidelity=" + json::dump(f.to_json(), -1);
+           " fidelity=" + json::dump(fj, -1);
 }
 
 Fidelity fidelity_for(const RunOptions& opt) {
@@ -47,6 +50,14 @@ Fidelity fidelity_for(const RunOptions& opt) {
     f.early_stop = opt.early_stop;
     if (opt.young > 0) f.young_override = opt.young;
     f.force_dt = opt.force_dt;
+    if (opt.periods > 0) {
+        if (opt.periods > 3) throw UserError("--periods must be 1, 2 or 3");
+        f.periods = opt.periods;
+    }
+    if (opt.skin > 0) f.skin_override = opt.skin;
+    if (opt.sample_interval > 0) f.sample_interval = opt.sample_interval;
+    if (opt.young_floor > 0) f.young_floor = opt.young_floor;
+    if (opt.seed > 0) f.seed = opt.seed;
     return f;
 }
 
@@ -92,6 +103,10 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     const Fidelity f = fidelity_for(opt);
     const auto wall0 = std::chrono::steady_clock::now();
     Packing pk = settled_packing(c, f, opt.cache_dir, opt.threads, opt.verbose);
+    // Preparing a packing is paid once per size distribution and fidelity (it is cached): the
+    // run's own cost is wall_time - packing_time.
+    const double packing_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
     // --- Scene: side walls and gate gone, y periodic, gravity turned to θ, outlet at the end.
     int mp, mf, mb;
@@ -101,7 +116,7 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     const double th = c.slope_deg * M_PI / 180;
     const double g = 9.81;
     cfg.gravity = {g * std::sin(th), 0, -g * std::cos(th)};
-    cfg.skin = f.skin_diameters * c.min_diameter();
+    cfg.skin = f.run_skin_diameters() * c.min_diameter();
     const double W = f.width();
     cfg.periodic_y = true;
     cfg.y_lo = -0.5 * W;
@@ -320,7 +335,7 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
         if (opt.verbose &&
             std::chrono::duration<double>(now - last_print).count() > (tty ? 0.5 : 10)) {
             last_print = now;
-            const double wall = std::chrono::duration<double>(now - wall0).count();
+            const double wall = std::chrono::duration<double>(now - wall0).count() - packing_time;
             const double rate = sim.stats().particle_steps / std::max(wall, 1e-9);
             const double frac = sim.time() / f.max_time;
             const double eta = wall * (1 - frac) / std::max(frac, 1e-9);
@@ -345,8 +360,10 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     rec.attrs_num["sample_interval"] = cfg.dt * static_cast<double>(every);
     rec.attrs_num["simulated_time"] = sim.time();
     rec.attrs_num["wall_time"] = wall;
+    rec.attrs_num["packing_time"] = packing_time;
     rec.attrs_num["particle_steps"] = sim.stats().particle_steps;
-    rec.attrs_num["particle_steps_per_s"] = sim.stats().particle_steps / wall;
+    rec.attrs_num["particle_steps_per_s"] =
+        sim.stats().particle_steps / std::max(wall - packing_time, 1e-9);
     rec.attrs_num["max_overlap_ratio"] = sim.stats().max_overlap_ratio;
     rec.attrs_num["energy_closure_error"] = cfg.ledger ? max_closure : kNaN;
     rec.attrs_num["threads"] = opt.threads;

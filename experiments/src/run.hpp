@@ -22,6 +22,12 @@ struct RunOptions {
     double snapshot_interval = 0;  // > 0: particle snapshots every this many seconds (+ XDMF)
     double max_time = 0;           // > 0: override the profile's horizon (s)
     bool early_stop = true;        // stop when the flow has left or stopped (stated criterion)
+    // Overrides of single profile fields (0: the profile's value), for the trade study.
+    int periods = 0;
+    double skin = 0;             // Verlet skin in smallest-particle diameters
+    double sample_interval = 0;  // probe sampling interval (s)
+    double young_floor = 0;      // lowest softened modulus (Pa)
+    int seed = 0;                // packing seed
 };
 
 // Everything a run measured, before it is written.
@@ -55,5 +61,7 @@ void write_xdmf(const std::string& h5_path, const RunRecord& r);
 bool result_is_current(const std::string& path, const Case& c, const Fidelity& f);
 
 std::string git_revision();
+std::string machine();  // "host, N cores"
+std::string now_utc();  // ISO 8601
 
 }  // namespace bb::exp

@@ -1,0 +1,283 @@
+#include "tradeoff.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "bb/engine/materials.hpp"
+#include "flume.hpp"
+#include "io/error.hpp"
+#include "io/h5.hpp"
+
+namespace bb::exp {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const std::set<std::string> kOverrideKeys = {
+    "periods", "young",           "young_floor", "dt_over_rayleigh",
+    "skin",    "sample_interval", "seed",        "early_stop"};
+
+std::vector<std::string> strings(const json::Value& v, const std::string& what) {
+    std::vector<std::string> out;
+    for (const auto& s : v.array(what)) out.push_back(s.string(what));
+    return out;
+}
+
+json::Value num_or_null(double v) { return std::isfinite(v) ? json::Value(v) : json::Value(); }
+
+double num(const json::Value& v) { return v.is_number() ? v.number() : kNaN; }
+}  // namespace
+
+const Rung& Ladders::rung(const std::string& name) const {
+    for (const auto& r : rungs)
+        if (r.name == name) return r;
+    std::string names;
+    for (const auto& r : rungs) names += (names.empty() ? "" : ", ") + r.name;
+    throw UserError("unknown rung '" + name + "' (rungs: " + names + ")");
+}
+
+Ladders parse_ladders(const json::Value& doc, const std::string& source) {
+    Ladders L;
+    L.cases = strings(doc.at("cases"), source + ": cases");
+    L.reference = strings(doc.at("reference"), source + ": reference");
+    L.metrics = strings(doc.at("metrics"), source + ": metrics");
+    L.headline_metrics = strings(doc.at("headline_metrics"), source + ": headline_metrics");
+    std::set<std::string> names;
+    for (const auto& v : doc.at("rungs").array(source + ": rungs")) {
+        Rung r;
+        r.name = v.at("name").string("rung name");
+        const std::string where = source + ": rung '" + r.name + "'";
+        if (!names.insert(r.name).second) throw UserError(where + " is defined twice");
+        r.ladder = v.at("ladder").string(where + " ladder");
+        r.label = v.get("label", r.name);
+        r.base = v.get("base", std::string());
+        r.profile = v.get("profile", std::string("paper"));
+        r.overrides = v.has("overrides") ? v.at("overrides") : json::Value(json::Object{});
+        for (const auto& [k, val] : r.overrides.object(where + " overrides")) {
+            if (!kOverrideKeys.count(k))
+                throw UserError(where + ": unknown override '" + k +
+                                "' (known: periods, young, young_floor, dt_over_rayleigh, skin, "
+                                "sample_interval, seed, early_stop)");
+            if (k == "early_stop" ? !val.is_bool() : !(val.is_number() && val.number() > 0))
+                throw UserError(where + ": override '" + k + "' must be " +
+                                (k == "early_stop" ? "true or false" : "a positive number"));
+        }
+        load_fidelity(r.profile);  // throws for an unknown profile
+        L.rungs.push_back(std::move(r));
+    }
+    for (const auto& r : L.rungs)
+        if (!r.base.empty() && !names.count(r.base))
+            throw UserError(source + ": rung '" + r.name + "' has unknown base '" + r.base + "'");
+    for (const auto& n : L.reference)
+        if (!names.count(n)) throw UserError(source + ": unknown reference rung '" + n + "'");
+    for (const auto& c : L.cases) find_case(c);
+    return L;
+}
+
+Ladders load_ladders() {
+    const std::string path =
+        (std::filesystem::path(experiments_dir()) / "tradeoff" / "ladders.json").string();
+    return parse_ladders(json::parse_file(path), path);
+}
+
+RunOptions rung_options(const Rung& r, const Case& c, const std::string& out_root,
+                        const std::string& cache_dir, int threads) {
+    RunOptions o;
+    o.fidelity = r.profile;
+    o.threads = threads;
+    o.cache_dir = cache_dir;
+    o.out_dir = (std::filesystem::path(out_root) / c.name / r.name).string();
+    const json::Value& v = r.overrides;
+    o.periods = static_cast<int>(v.get("periods", 0.0));
+    o.young = v.get("young", 0.0);
+    o.young_floor = v.get("young_floor", 0.0);
+    o.skin = v.get("skin", 0.0);
+    o.sample_interval = v.get("sample_interval", 0.0);
+    o.seed = static_cast<int>(v.get("seed", 0.0));
+    o.early_stop = v.get_bool("early_stop", true);
+    const double ratio = v.get("dt_over_rayleigh", 0.0);
+    if (ratio > 0) {
+        const Fidelity f = fidelity_for(o);
+        int mp, mf, mb;
+        const engine::MaterialTable mt =
+            table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
+        o.dt = ratio * engine::rayleigh_time(0.5 * c.min_diameter(), mt.material(mp));
+    }
+    return o;
+}
+
+std::string rung_result(const std::string& out_root, const Case& c, const Rung& r) {
+    return result_path(rung_options(r, c, out_root, "cache", 1).out_dir, c.name);
+}
+
+json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string& out_root,
+                             const std::string& cache_dir) {
+    struct Got {
+        std::string status = "not run";
+        std::map<std::string, double> values;
+        double wall = kNaN, psteps = kNaN;
+        json::Object settings;
+    };
+    std::map<std::string, Got> got;
+    for (const auto& r : L.rungs) {
+        Got g;
+        const RunOptions o = rung_options(r, c, out_root, cache_dir, 1);
+        const Fidelity f = fidelity_for(o);
+        g.settings = json::Object{{"young_modulus", 50e9 * f.young_factor()},
+                                  {"young_floor", f.young_floor},
+                                  {"dt", f.time_step()},
+                                  {"periods", f.periods},
+                                  {"skin_diameters", f.skin_diameters},
+                                  {"sample_interval", f.sample_interval},
+                                  {"seed", f.seed},
+                                  {"early_stop", f.early_stop},
+                                  {"profile", r.profile}};
+        const std::string path = result_path(o.out_dir, c.name);
+        if (result_is_current(path, c, f)) {
+            h5::File file = h5::File::open(path);
+            const h5::Group sm = file.open_group("summary");
+            for (const auto& m : L.metrics) g.values[m] = sm.has_attr(m) ? sm.attr_double(m) : kNaN;
+            const double pack =
+                file.has_attr("packing_time") ? file.attr_double("packing_time") : 0;
+            g.wall = file.attr_double("wall_time") - pack;
+            g.psteps = file.attr_double("particle_steps");
+            g.settings["dt_over_rayleigh"] = file.attr_double("dt_over_rayleigh");
+            g.settings["end_reason"] = file.attr_string("end_reason");
+            g.settings["wall_time_includes_packing"] = !file.has_attr("packing_time");
+            g.status = "done";
+        } else if (std::filesystem::exists(path)) {
+            g.status = "stale";
+        } else if (std::filesystem::exists(
+                       (std::filesystem::path(o.out_dir) / (c.name + ".log")).string())) {
+            g.status = "failed or running (see log)";
+        }
+        got[r.name] = std::move(g);
+    }
+    std::string ref;
+    for (const auto& n : L.reference)
+        if (got[n].status == "done") {
+            ref = n;
+            break;
+        }
+    auto rel = [](double v, double r) {
+        return std::isfinite(v) && std::isfinite(r) && r != 0 ? (v - r) / std::fabs(r) : kNaN;
+    };
+    json::Array rungs;
+    for (const auto& r : L.rungs) {
+        const Got& g = got[r.name];
+        json::Object o{{"name", r.name},
+                       {"ladder", r.ladder},
+                       {"label", r.label},
+                       {"base", r.base.empty() ? json::Value() : json::Value(r.base)},
+                       {"status", g.status}};
+        for (const auto& [k, v] : g.settings) o[k] = v;
+        const bool done = g.status == "done";
+        o["wall_time"] = done ? num_or_null(g.wall) : json::Value();
+        o["particle_steps"] = done ? num_or_null(g.psteps) : json::Value();
+        const Got* gr = ref.empty() ? nullptr : &got[ref];
+        const Got* gb = r.base.empty() ? nullptr : &got[r.base];
+        o["speedup"] = done && gr ? num_or_null(gr->wall / g.wall) : json::Value();
+        json::Object values, err, eff;
+        double max_err = -1;
+        std::string max_metric;
+        for (const auto& m : L.metrics) {
+            const double v = done ? g.values.at(m) : kNaN;
+            values[m] = num_or_null(v);
+            const double e = gr && gr->status == "done" ? rel(v, gr->values.at(m)) : kNaN;
+            err[m] = num_or_null(e);
+            eff[m] = num_or_null(gb && gb->status == "done" ? rel(v, gb->values.at(m)) : kNaN);
+            if (std::isfinite(e) &&
+                std::count(L.headline_metrics.begin(), L.headline_metrics.end(), m) &&
+                std::fabs(e) > max_err) {
+                max_err = std::fabs(e);
+                max_metric = m;
+            }
+        }
+        o["values"] = values;
+        o["error_vs_reference"] = err;
+        o["effect_vs_base"] = eff;
+        o["max_abs_error"] = max_err >= 0 ? json::Value(max_err) : json::Value();
+        o["max_abs_error_metric"] = max_err >= 0 ? json::Value(max_metric) : json::Value();
+        rungs.push_back(o);
+    }
+    json::Array metrics, headline;
+    for (const auto& m : L.metrics) metrics.push_back(m);
+    for (const auto& m : L.headline_metrics) headline.push_back(m);
+    std::string note;
+    if (ref.empty())
+        note = "no reference rung has a current result: errors cannot be computed";
+    else if (ref != L.reference.front())
+        note = "reference is rung '" + ref + "' (" + L.rung(ref).label + "): the rung '" +
+               L.reference.front() + "' has no current result";
+    else
+        note = "reference is rung '" + ref + "' (" + L.rung(ref).label + ")";
+    return json::Object{{"case", c.name},
+                        {"generated", now_utc()},
+                        {"revision", git_revision()},
+                        {"machine", machine()},
+                        {"reference", ref.empty() ? json::Value() : json::Value(ref)},
+                        {"reference_note", note},
+                        {"metrics", metrics},
+                        {"headline_metrics", headline},
+                        {"rungs", rungs}};
+}
+
+std::string tradeoff_table(const json::Value& t) {
+    std::string out;
+    char b[512];
+    std::snprintf(b, sizeof b, "%s: %s\n", t.at("case").string().c_str(),
+                  t.at("reference_note").string().c_str());
+    out += b;
+    const std::vector<std::pair<std::string, std::string>> cols = {
+        {"F_R1_peak", "F_R1"},        {"F_R2_peak", "F_R2"},
+        {"runup_R1_max", "h_r1"},     {"u_f_max", "u_f"},
+        {"h_f_max", "h_f"},           {"N_Fr", "N_Fr"},
+        {"E_d_pp_final_frac", "Epp"}, {"E_d_pf_final_frac", "Epf"},
+        {"psi_e", "Psi_e"},           {"psi_m", "Psi_m"}};
+    std::snprintf(b, sizeof b, "%-12s %-11s %8s %7s %2s %8s %9s %7s", "rung", "ladder", "E (Pa)",
+                  "dt/T_R", "W", "wall (s)", "p-steps", "speedup");
+    out += b;
+    for (const auto& [k, h] : cols) {
+        std::snprintf(b, sizeof b, " %6s", h.c_str());
+        out += b;
+    }
+    out += "   max|err| (headline)\n";
+    for (const auto& r : t.at("rungs").array()) {
+        const bool done = r.at("status").string() == "done";
+        std::snprintf(b, sizeof b, "%-12s %-11s %8.2g %7s %2.0f ", r.at("name").string().c_str(),
+                      r.at("ladder").string().c_str(), num(r.at("young_modulus")),
+                      r.has("dt_over_rayleigh")
+                          ? (std::to_string(num(r.at("dt_over_rayleigh"))).substr(0, 5)).c_str()
+                          : "-",
+                      num(r.at("periods")));
+        out += b;
+        if (!done) {
+            out += "  " + r.at("status").string() + "\n";
+            continue;
+        }
+        std::snprintf(b, sizeof b, "%8.0f %9.2e %7.2f", num(r.at("wall_time")),
+                      num(r.at("particle_steps")), num(r.at("speedup")));
+        out += b;
+        for (const auto& [k, h] : cols) {
+            const double e = num(r.at("error_vs_reference").at(k));
+            if (std::isfinite(e))
+                std::snprintf(b, sizeof b, " %+5.1f%%", 100 * e);
+            else
+                std::snprintf(b, sizeof b, " %6s", "-");
+            out += b;
+        }
+        const double me = num(r.at("max_abs_error"));
+        if (std::isfinite(me))
+            std::snprintf(b, sizeof b, "   %.1f%% (%s)\n", 100 * me,
+                          r.at("max_abs_error_metric").string().c_str());
+        else
+            std::snprintf(b, sizeof b, "   -\n");
+        out += b;
+    }
+    return out;
+}
+
+}  // namespace bb::exp

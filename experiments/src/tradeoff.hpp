@@ -1,0 +1,46 @@
+#pragma once
+// The speed-against-accuracy study (issue 7): ladders of fidelity knobs as data
+// (experiments/tradeoff/ladders.json), each rung a run of the case compared with the reference.
+// Output format: experiments/RESULTS_FORMAT.md, "Trade study".
+#include <string>
+#include <vector>
+
+#include "catalog.hpp"
+#include "io/json.hpp"
+#include "run.hpp"
+
+namespace bb::exp {
+
+struct Rung {
+    std::string name, ladder, label, base;  // base: "" for none
+    std::string profile = "paper";
+    json::Value overrides;  // periods, young, young_floor, dt_over_rayleigh, skin, ...
+};
+
+struct Ladders {
+    std::vector<std::string> cases;
+    std::vector<std::string> reference;  // rung names, the first one done is the reference
+    std::vector<std::string> metrics, headline_metrics;
+    std::vector<Rung> rungs;
+    const Rung& rung(const std::string& name) const;  // throws UserError listing the names
+};
+
+// Parses and checks a ladder file (unknown override keys, bases and references are errors).
+Ladders parse_ladders(const json::Value& doc, const std::string& source);
+Ladders load_ladders();  // experiments/tradeoff/ladders.json
+
+// The run options of a rung on a case. dt_over_rayleigh becomes an explicit dt from the Rayleigh
+// time of the smallest particle at the rung's stiffness.
+RunOptions rung_options(const Rung& r, const Case& c, const std::string& out_root,
+                        const std::string& cache_dir, int threads);
+std::string rung_result(const std::string& out_root, const Case& c, const Rung& r);
+
+// Reads every rung's result and compares it with the reference and its base (the JSON of
+// RESULTS_FORMAT.md). Rungs without a current result are listed as "not run".
+json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string& out_root,
+                             const std::string& cache_dir);
+
+// The table `bafflebench tradeoff` prints.
+std::string tradeoff_table(const json::Value& t);
+
+}  // namespace bb::exp
