@@ -262,7 +262,8 @@ std::string tradeoff_table(const json::Value& t) {
                       num(r.at("particle_steps")), num(r.at("speedup")));
         out += b;
         for (const auto& [k, h] : cols) {
-            const double e = num(r.at("error_vs_reference").at(k));
+            const json::Value& ev = r.at("error_vs_reference");
+            const double e = ev.has(k) ? num(ev.at(k)) : kNaN;
             if (std::isfinite(e))
                 std::snprintf(b, sizeof b, " %+5.1f%%", 100 * e);
             else

@@ -1,0 +1,150 @@
+// The trade study's driver: the ladder file, a rung's run options, and the comparison.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "bb/engine/simulation.hpp"
+#include "catalog.hpp"
+#include "fidelity.hpp"
+#include "flume.hpp"
+#include "io/error.hpp"
+#include "run.hpp"
+#include "tradeoff.hpp"
+
+using namespace bb;
+using namespace bb::exp;
+
+namespace {
+json::Value ladder_doc(const std::string& rungs) {
+    return json::parse(R"({"cases": ["mono-d10-a35-baffle"], "reference": ["A", "B"],
+        "metrics": ["F_R1_peak", "u_f_max"], "headline_metrics": ["F_R1_peak"],
+        "rungs": [)" + rungs +
+                       "]}");
+}
+const char* kTwoRungs =
+    R"({"name": "A", "ladder": "reference", "overrides": {"periods": 1, "young": 5e7, "young_floor": 5e7}},
+       {"name": "B", "ladder": "young", "base": "A", "overrides": {"periods": 1, "young": 5e8, "young_floor": 5e7}},
+       {"name": "C", "ladder": "dt", "base": "B", "overrides": {"periods": 1, "young": 5e8, "young_floor": 5e7, "dt_over_rayleigh": 0.3}})";
+
+// A results file for rung r of case c with the given summary values, as a run writes it.
+void fake_result(const Rung& r, const Case& c, const std::string& root, double f1, double uf,
+                 double wall, double packing) {
+    const RunOptions o = rung_options(r, c, root, "cache", 1);
+    const Fidelity f = fidelity_for(o);
+    RunRecord rec;
+    rec.series["t"] = {0, 1e-3};
+    rec.summary["F_R1_peak"] = f1;
+    rec.summary["u_f_max"] = uf;
+    rec.attrs_num["wall_time"] = wall;
+    rec.attrs_num["packing_time"] = packing;
+    rec.attrs_num["particle_steps"] = 1e9;
+    rec.attrs_num["dt_over_rayleigh"] = 0.166;
+    rec.attrs_str["end_reason"] = "test";
+    write_results(result_path(o.out_dir, c.name), c, f, rec);
+}
+}  // namespace
+
+TEST(Tradeoff, ShippedLaddersParseAndCoverTheIssuesKnobs) {
+    const Ladders L = load_ladders();
+    for (const char* n : {"paper", "E50GPa", "E5GPa", "E500MPa", "E50MPa", "dt0.05", "dt0.1",
+                          "dt0.2", "dt0.3", "dt0.5", "W3-E50MPa", "fast", "quick"})
+        EXPECT_NO_THROW(L.rung(n)) << n;
+    EXPECT_EQ(L.reference.front(), "paper");
+    // The stiffness ladder keeps the paper's dt/T_R: dt scales as E^-1/2 (no explicit dt).
+    const Case& c = find_case("mono-d10-a35-baffle");
+    const RunOptions o = rung_options(L.rung("E500MPa"), c, "out", "cache", 1);
+    EXPECT_EQ(o.dt, 0);
+    EXPECT_NEAR(fidelity_for(o).time_step(), 1e-6 / std::sqrt(0.01), 1e-18);
+}
+
+TEST(Tradeoff, LadderFileErrorsNameTheRung) {
+    EXPECT_THROW(parse_ladders(ladder_doc(R"({"name": "A", "ladder": "x", "overrides":
+        {"young_modulus": 5e7}}, {"name": "B", "ladder": "x"})"),
+                               "t"),
+                 UserError);
+    EXPECT_THROW(parse_ladders(ladder_doc(R"({"name": "A", "ladder": "x", "base": "Z"},
+        {"name": "B", "ladder": "x"})"),
+                               "t"),
+                 UserError);
+    EXPECT_THROW(parse_ladders(ladder_doc(R"({"name": "A", "ladder": "x", "overrides":
+        {"periods": -1}}, {"name": "B", "ladder": "x"})"),
+                               "t"),
+                 UserError);
+    try {
+        parse_ladders(ladder_doc(R"({"name": "A", "ladder": "x", "overrides": {"skn": 0.2}},
+            {"name": "B", "ladder": "x"})"),
+                      "t");
+        FAIL();
+    } catch (const UserError& e) {
+        EXPECT_NE(std::string(e.what()).find("rung 'A'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("skn"), std::string::npos) << e.what();
+    }
+    EXPECT_NO_THROW(parse_ladders(ladder_doc(kTwoRungs), "t"));
+}
+
+TEST(Tradeoff, DtOverRayleighIsTheEnginesRatio) {
+    // The rung's explicit dt, put into the engine with the rung's materials and the case's
+    // smallest particle, gives back the requested dt/T_R.
+    const Ladders L = parse_ladders(ladder_doc(kTwoRungs), "t");
+    const Case& c = find_case("mono-d7-a45-baffle");
+    const RunOptions o = rung_options(L.rung("C"), c, "out", "cache", 1);
+    const Fidelity f = fidelity_for(o);
+    int mp, mf, mb;
+    engine::SimulationConfig cfg;
+    cfg.dt = f.time_step();
+    engine::Simulation sim(table1_materials(f.young_factor(), f.young_floor, mp, mf, mb), cfg);
+    sim.add_particle({0, 0, 0}, 0.5 * c.min_diameter(), mp, 0);
+    EXPECT_NEAR(sim.dt_over_rayleigh(), 0.3, 1e-12);
+}
+
+TEST(Tradeoff, ErrorsAreAgainstTheFirstReferenceThatRanAndEffectsAgainstTheBase) {
+    const auto root = (std::filesystem::temp_directory_path() / "bb_test_tradeoff").string();
+    std::filesystem::remove_all(root);
+    const Ladders L = parse_ladders(ladder_doc(kTwoRungs), "t");
+    const Case& c = find_case("mono-d10-a35-baffle");
+    // Only B and C ran: the reference falls back from A to B, and the note says so.
+    fake_result(L.rung("B"), c, root, 200, 4.0, 100, 30);
+    fake_result(L.rung("C"), c, root, 230, 3.9, 35, 0);
+    json::Value t = collect_tradeoff(L, c, root, "cache");
+    EXPECT_EQ(t.at("reference").string(), "B");
+    EXPECT_NE(t.at("reference_note").string().find("'A' has no current result"), std::string::npos);
+    const auto& rungs = t.at("rungs").array();
+    ASSERT_EQ(rungs.size(), 3u);
+    EXPECT_EQ(rungs[0].at("status").string(), "not run");
+    const json::Value& C = rungs[2];
+    EXPECT_EQ(C.at("status").string(), "done");
+    EXPECT_NEAR(C.at("error_vs_reference").at("F_R1_peak").number(), 0.15, 1e-12);
+    EXPECT_NEAR(C.at("error_vs_reference").at("u_f_max").number(), -0.025, 1e-12);
+    EXPECT_NEAR(C.at("effect_vs_base").at("F_R1_peak").number(), 0.15, 1e-12);
+    // Headline metrics only: u_f_max is not one here.
+    EXPECT_NEAR(C.at("max_abs_error").number(), 0.15, 1e-12);
+    EXPECT_EQ(C.at("max_abs_error_metric").string(), "F_R1_peak");
+    // Cost excludes the packing preparation: (100 - 30) / 35 = 2.
+    EXPECT_NEAR(C.at("speedup").number(), 2.0, 1e-12);
+    EXPECT_NEAR(rungs[1].at("wall_time").number(), 70.0, 1e-12);
+    // Once A exists it is the reference.
+    fake_result(L.rung("A"), c, root, 100, 4.0, 10, 0);
+    t = collect_tradeoff(L, c, root, "cache");
+    EXPECT_EQ(t.at("reference").string(), "A");
+    EXPECT_NEAR(t.at("rungs").array()[2].at("error_vs_reference").at("F_R1_peak").number(), 1.3,
+                1e-12);
+    // The table prints the signed error in per cent.
+    EXPECT_NE(tradeoff_table(t).find("+130.0%"), std::string::npos) << tradeoff_table(t);
+    std::filesystem::remove_all(root);
+}
+
+TEST(Tradeoff, SkinAndDtOverridesShareThePacking) {
+    // A skin or dt rung must measure its knob on the same packing, not on a new realisation.
+    const Case& c = find_case("mono-d10-a35-baffle");
+    RunOptions o;
+    o.fidelity = "quick";
+    const Fidelity base = fidelity_for(o);
+    o.skin = 0.3;
+    o.dt = 1e-5;
+    const Fidelity knob = fidelity_for(o);
+    EXPECT_EQ(packing_path(c, base, "cache"), packing_path(c, knob, "cache"));
+    EXPECT_NE(parameter_key(c, base), parameter_key(c, knob));
+    o.seed = 2;  // another seed is another packing
+    EXPECT_NE(packing_path(c, base, "cache"), packing_path(c, fidelity_for(o), "cache"));
+}
