@@ -5,7 +5,9 @@ Called by `bafflebench report` as: plots.py --data <plot_data.json> --out <dir>.
 plot_data.json (written by the report) lists the finished results files ("files": case -> path)
 and the points that need the published tables or the jet model (Fig. 5, 13, 15, 16), evaluated
 in C++ so the model equations are not written twice. Time series (Fig. 2, 4, 6, 8) are read
-from the HDF5 files directly (layout: experiments/RESULTS_FORMAT.md).
+from the HDF5 files directly (layout: experiments/RESULTS_FORMAT.md). The Pareto plots of the
+trade study ("tradeoff": per case the done rungs and the front, chosen in C++) are written as
+tradeoff-<case>.png.
 
 Writes <out>/<id>.png and <out>/manifest.json: a list of {id, title, file, reason}; a figure
 whose data are absent has an empty file and a reason.
@@ -251,6 +253,69 @@ def fig16(data, out):
     return save(fig, out, "fig16"), ""
 
 
+LADDER_COLOURS = {"reference": "k", "young": "C0", "dt": "C1", "width": "C2", "skin": "C3",
+                  "sampling": "C4", "realisation": "C7", "end": "C9", "profile": "C6"}
+
+
+def tradeoff_fig(study, out, pid):
+    """Pareto plot of one trade study: wall time against max headline |error|, both log.
+
+    The report chose the rungs (done, with a wall time and an error) and the front; a rung whose
+    error is 0 (the reference against itself) is drawn at the bottom of the axis."""
+    rungs = study.get("rungs", [])
+    if not rungs:
+        return None, "no done rung with a wall time and an error"
+    positive = [r["max_error_pct"] for r in rungs if r["max_error_pct"] > 0]
+    floor = min(positive) / 3 if positive else 0.01
+    scatter = study.get("scatter_pct")
+    if scatter:
+        floor = min(floor, scatter / 3)
+
+    def y(r):
+        return max(r["max_error_pct"], floor)
+
+    fig, ax = plt.subplots(figsize=(8, 5))
+    by_name = {r["name"]: r for r in rungs}
+    front = [by_name[n] for n in study.get("front", []) if n in by_name]
+    if front:
+        ax.step([r["wall_time"] for r in front], [y(r) for r in front], where="post", c="0.3",
+                lw=1.2, zorder=1, label="Pareto front")
+    if scatter:
+        ax.axhline(scatter, ls=":", c="0.5", zorder=1, label="seed-to-seed scatter")
+    seen = set()
+    for r in rungs:
+        ladder = r.get("ladder") or "?"
+        colour = LADDER_COLOURS.get(ladder, "C8")
+        marker, size = ("*", 16) if r.get("profile") else ("D", 8) if r.get("reference") else ("o", 7)
+        ax.plot([r["wall_time"]], [y(r)], ls="", marker=marker, ms=size, c=colour,
+                mec="k" if r.get("on_front") else colour, zorder=2,
+                label=None if ladder in seen else ladder)
+        seen.add(ladder)
+        text = r["name"] + (" (0 %)" if r["max_error_pct"] <= 0 else "")
+        ax.annotate(text, (r["wall_time"], y(r)), textcoords="offset points", xytext=(6, 4),
+                    fontsize=7)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    top = max(max(y(r) for r in rungs), scatter or 0)
+    ax.set_ylim(floor / 1.5, top * 1.8)
+    walls = [r["wall_time"] for r in rungs]
+    ax.set_xlim(min(walls) / 1.3, max(walls) * 1.6)
+    # Plain numbers at 1, 2, 5 per decade (a narrow range has no power of ten inside it).
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(LogLocator(base=10, subs=(1, 2, 5)))
+        axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        axis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel("wall time (s)")
+    ax.set_ylabel("max |relative error| over headline metrics (%)")
+    ax.set_title(f"{study.get('case', '?')}: speed against accuracy "
+                 f"(reference {study.get('reference', '?')})", fontsize=10)
+    ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    ax.legend(fontsize=7, title="ladder (stars: profiles, black edge: on the front)",
+              title_fontsize=7)
+    return save(fig, out, pid), ""
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--data", required=True)
@@ -271,6 +336,11 @@ def main():
         ("fig15", "Fig. 15 bidisperse flows vs model (8, 12, 16 mm)", lambda: fig15(data, args.out)),
         ("fig16", "Fig. 16 run-up normalised by frontal depth", lambda: fig16(data, args.out)),
     ]
+    # One Pareto plot per trade study (points and front chosen by the report).
+    for study in data.get("tradeoff", []):
+        pid = "tradeoff-" + study.get("case", "unknown")
+        figs.append((pid, "Pareto plot, " + study.get("case", "unknown"),
+                     lambda study=study, pid=pid: tradeoff_fig(study, args.out, pid)))
     manifest = []
     for pid, title, fn in figs:
         try:

@@ -14,6 +14,7 @@
 #include "io/json.hpp"
 #include "model.hpp"
 #include "reference_tables.hpp"
+#include "tradeoff.hpp"
 
 #ifndef BB_REPORTS_DIR
 #define BB_REPORTS_DIR "reports"
@@ -63,7 +64,12 @@ std::string num(std::optional<double> v, const char* f = "%.4g") {
     return buf;
 }
 
-std::string esc(const std::string& s) {
+std::string esc(const std::string& s) { return html_escape(s); }
+std::string md_cell(const std::string& s) { return md_escape(s); }
+
+}  // namespace
+
+std::string html_escape(const std::string& s) {
     std::string o;
     for (char c : s) {
         switch (c) {
@@ -86,13 +92,7 @@ std::string esc(const std::string& s) {
     return o;
 }
 
-std::string anchor(const std::string& s) {
-    std::string o;
-    for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? char(std::tolower(c)) : '-';
-    return o;
-}
-
-std::string md_cell(const std::string& s) {
+std::string md_escape(const std::string& s) {
     std::string o;
     for (char c : s) {
         if (c == '|')
@@ -102,6 +102,14 @@ std::string md_cell(const std::string& s) {
         else
             o += c;
     }
+    return o;
+}
+
+namespace {
+
+std::string anchor(const std::string& s) {
+    std::string o;
+    for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? char(std::tolower(c)) : '-';
     return o;
 }
 
@@ -156,7 +164,7 @@ std::string plots_script(const Options& o) {
 // Data for the figures that need the model or the published tables; plots.py draws them and
 // reads the time series from the HDF5 files it is given.
 json::Value plot_data(const std::string& ref_dir, const std::map<std::string, CaseData>& cases,
-                      const FitSummary& fit) {
+                      const FitSummary& fit, const TradeSet& trade) {
     json::Object pd;
     json::Object files;
     for (const auto& [n, c] : cases)
@@ -300,6 +308,7 @@ json::Value plot_data(const std::string& ref_dir, const std::map<std::string, Ca
     pd["fig16"] = fig16;
     pd["have_fit"] = fit.ours.has_value();
     pd["fit_source"] = fit.source;
+    pd["tradeoff"] = tradeoff_plot_data(trade);
     return pd;
 }
 
@@ -307,6 +316,9 @@ struct Plot {
     std::string id, title, file, reason;
     bool ok = false;
 };
+
+// plots.py names a case's Pareto plot tradeoff-<case>.
+constexpr const char* kTradePlotPrefix = "tradeoff-";
 
 }  // namespace
 
@@ -325,6 +337,9 @@ Outcome run(const Options& opt) {
     const std::string fit_path =
         opt.fit_file.empty() ? (fs::path(opt.results_dir) / "fit.json").string() : opt.fit_file;
     const FitSummary fit = read_fit(fit_path);
+
+    // Trade study: this run's results first, then the committed copies.
+    const TradeSet trade = find_tradeoffs(opt.results_dir, opt.committed_tradeoff_dir);
 
     res.rows = table_rows(ref_dir, cases, tolerances);
     auto crow = claim_rows(claims, cases, tolerances, &fit);
@@ -367,7 +382,20 @@ Outcome run(const Options& opt) {
         (partial ? "; " + std::to_string(partial) + " unfinished (.part)" : "") +
         (incomplete ? "; " + std::to_string(incomplete) + " incomplete (complete != 1)" : "") +
         (unreadable ? "; " + std::to_string(unreadable) + " unreadable" : ""));
-    L.push_back("Fidelity profile(s): " + (ok ? join(fidelity) : std::string("none")));
+    {
+        // With each profile, its error and speed as the trade study measured them.
+        std::string line = "Fidelity profile(s): " + (ok ? join(fidelity) : std::string("none"));
+        std::string measured;
+        for (const auto& p : ok ? fidelity : std::set<std::string>{}) {
+            if (p == "unknown") continue;
+            std::string m = profile_measurement(p, trade);
+            if (p == "paper" && m.rfind("not yet measured", 0) == 0)
+                m = "Table 1 as printed, the physics the others are measured against";
+            measured += (measured.empty() ? "" : "; ") + p + ": " + m;
+        }
+        if (!measured.empty()) line += " — " + measured;
+        L.push_back(line);
+    }
     L.push_back("Git revision(s): " + (ok ? join(revisions) : std::string("none")));
     L.push_back("Machine(s): " + (ok ? join(machines) : std::string("none")));
     {
@@ -383,6 +411,7 @@ Outcome run(const Options& opt) {
 
     // Plots.
     std::vector<Plot> plots;
+    std::map<std::string, TradeFigure> trade_figures;  // by case
     std::string plots_message;
     if (opt.plots) {
         fs::create_directories(plots_dir);
@@ -390,7 +419,7 @@ Outcome run(const Options& opt) {
             if (e.path().extension() == ".png" || e.path().filename() == "manifest.json")
                 fs::remove(e.path());
         const std::string data_path = (plots_dir / "plot_data.json").string();
-        json::write_file(data_path, plot_data(ref_dir, cases, fit));
+        json::write_file(data_path, plot_data(ref_dir, cases, fit, trade));
         const std::string py = python_interpreter(opt), script = plots_script(opt);
         const std::string log = (plots_dir / "plots.log").string();
         const std::string probe =
@@ -420,6 +449,16 @@ Outcome run(const Options& opt) {
                 pl.ok = !pl.file.empty() && fs::exists(plots_dir / pl.file) &&
                         read_bytes((plots_dir / pl.file).string()).rfind("\x89PNG", 0) == 0;
                 if (!pl.ok && pl.reason.empty()) pl.reason = "image not written";
+                if (pl.id.rfind(kTradePlotPrefix, 0) == 0) {
+                    // Drawn in the trade-study section, not among the paper's figures.
+                    TradeFigure& tf =
+                        trade_figures[pl.id.substr(std::string(kTradePlotPrefix).size())];
+                    tf.ok = pl.ok;
+                    tf.path = (plots_dir / pl.file).string();
+                    tf.file = pl.file;
+                    tf.reason = pl.reason;
+                    continue;
+                }
                 plots.push_back(pl);
             }
         } else if (plots_message.empty()) {
@@ -449,7 +488,9 @@ Outcome run(const Options& opt) {
                                     {"case", r.case_name}});
     }
     res.diff_json = (out / "diff.json").string();
-    json::write_file(res.diff_json, json::Object{{"summary", summary}, {"rows", rows}});
+    json::write_file(
+        res.diff_json,
+        json::Object{{"summary", summary}, {"rows", rows}, {"tradeoff", tradeoff_json(trade)}});
 
     // ---- report.md ----
     std::ostringstream md;
@@ -459,6 +500,8 @@ Outcome run(const Options& opt) {
        << "`). A row is `pass` when within the tolerance of tolerances.csv / claims.csv, "
        << "`not run` when its case is missing, unfinished (.part) or incomplete.\n\n## Summary\n\n";
     for (const auto& l : L) md << "- " << l << "\n";
+    md << "\n## Speed against accuracy\n\n"
+       << tradeoff_markdown(trade, trade_figures, plots_message);
     md << "\n## Fit (Eqs. 19–21)\n\n";
     if (!fit.present) {
         md << fit.note << "\n";
@@ -507,7 +550,14 @@ Outcome run(const Options& opt) {
       << "body{font-family:sans-serif;margin:2em;max-width:1200px}"
       << "table{border-collapse:collapse;margin:1em 0;font-size:90%}"
       << "td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
+      << ".profile{background:#fff3c4}.profile td:first-child{border-left:4px solid #c98f00;"
+      << "font-weight:bold}.reference td:first-child{font-weight:bold}"
       << ".pass{background:#d8f5d0}.fail{background:#f8d0d0}.notrun{background:#eee;color:#666}"
+      << ".trade{font-size:80%}.trade td{white-space:nowrap}.trade td.label{white-space:normal}"
+      << ".trade .worst{font-weight:bold}.refvalues{font-style:italic;color:#444}"
+      << ".badge{font-size:75%;font-weight:normal;background:#c98f00;color:#fff;"
+      << "border-radius:3px;padding:0 3px;margin-left:4px}.badge.ref{background:#555}"
+      << ".small{font-size:85%;color:#555}"
       << "img{max-width:100%;border:1px solid #ddd}figure{margin:1em 0}"
       << "</style></head><body>\n<h1>bafflebench — comparison with Zhang &amp; Huang</h1>\n";
     h << "<p>Generated from files only (results: <code>" << esc(opt.results_dir)
@@ -528,6 +578,8 @@ Outcome run(const Options& opt) {
     h << "<tr><th>overall</th><th>" << res.overall.pass << "</th><th>" << res.overall.fail
       << "</th><th>" << res.overall.not_run << "</th><th>" << res.overall.total()
       << "</th></tr></table>\n";
+    h << "<h2 id=\"speed-against-accuracy\">Speed against accuracy</h2>\n"
+      << tradeoff_html(trade, trade_figures, plots_message);
     h << "<h2>Fit (Eqs. 19–21)</h2>\n";
     if (!fit.present) {
         h << "<p>" << esc(fit.note) << "</p>\n";

@@ -21,6 +21,9 @@ struct Options {
     bool plots = true;          // run reports/plots.py (needs matplotlib + h5py)
     std::string python;         // empty: $BB_PYTHON, else /usr/bin/python3 if present, else python3
     std::string plots_script;   // empty: $BB_PLOTS_SCRIPT, else reports/plots.py of the source tree
+    // Committed trade-study copies, read for the cases <results_dir>/tradeoff/ lacks.
+    // Empty: experiments/tradeoff of the source tree.
+    std::string committed_tradeoff_dir;
 };
 
 // ---- results files ---------------------------------------------------------------------------
@@ -119,5 +122,7 @@ Outcome run(const Options& options);
 // Helpers shared by the renderer and tests.
 std::string base64(const std::string& bytes);
 std::vector<std::map<std::string, std::string>> read_csv_records(const std::string& path);
+std::string html_escape(const std::string& text);  // & < > "
+std::string md_escape(const std::string& text);    // | and newlines, for a Markdown table cell
 
 }  // namespace bb::report

@@ -11,7 +11,8 @@ void register_report_commands(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "report",
         "Compare results/*.h5 and the fit with the published tables and claims; writes "
-        "index.html, report.md and diff.json (never runs a simulation)");
+        "index.html, report.md and diff.json, with the speed-against-accuracy trade study "
+        "(never runs a simulation)");
     cmd->add_option("--results", opt->results_dir, "folder of <case>.h5 results")
         ->capture_default_str();
     cmd->add_option("--out", opt->out_dir, "output folder")->capture_default_str();
@@ -19,6 +20,10 @@ void register_report_commands(CLI::App& app) {
                     "reference_tables/ folder (default: $BAFFLEBENCH_REFERENCE_DIR or the "
                     "source tree's)");
     cmd->add_option("--fit", opt->fit_file, "fit output (default <results>/fit.json)");
+    cmd->add_option("--committed-tradeoff", opt->committed_tradeoff_dir,
+                    "folder of committed trade-study copies <case>.json, read for the cases "
+                    "<results>/tradeoff/<case>/tradeoff.json lacks (default: the source tree's "
+                    "experiments/tradeoff)");
     cmd->add_flag("!--no-plots", opt->plots, "skip the matplotlib plots");
     cmd->callback([opt] {
         const report::Outcome out = report::run(*opt);

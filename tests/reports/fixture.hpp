@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/h5.hpp"
+#include "io/json.hpp"
 
 namespace bbtest {
 
@@ -158,6 +159,108 @@ inline void make_results(const fs::path& res, bool with_series_only = false) {
     if (with_series_only)
         for (const char* c : {"mono-d7-a35-baffle", "mono-d16-a25-baffle", "bi-psd5-a45-baffle"})
             write_case(res, c, {});
+}
+
+// ---- a trade study (results/tradeoff/<case>/tradeoff.json, docs in /tmp/tradeoff_format.md) --
+
+// Wall times of the fixture's rungs (s): the reference, E5GPa, skin0.3 and quick are done,
+// dt0.5 was not run. Front: quick (190 s, 24 %) -> E5GPa (300 s, 5.2 %) -> E50GPa (1000 s, 0).
+// skin0.3 (450 s, 7 %) is dominated by E5GPa.
+inline constexpr double kTradeWallRef = 1000, kTradeWallE5 = 300, kTradeWallSkin = 450,
+                        kTradeWallQuick = 190;
+
+inline bb::json::Value trade_rung(const std::string& name, const std::string& ladder,
+                                  const std::string& status, double young, double dt_tr,
+                                  bb::json::Value wall, const std::map<std::string, double>& err,
+                                  const std::string& worst) {
+    static const std::map<std::string, double> ref = {{"F_R1_peak", 250.0},
+                                                      {"F_R2_peak", 90.0},
+                                                      {"runup_R1_max", 0.26},
+                                                      {"u_f_max", 3.9},
+                                                      {"h_f_max", 0.05},
+                                                      {"N_Fr", 5.6},
+                                                      {"E_k_max_frac", 0.30},
+                                                      {"E_d_pp_final_frac", 0.43},
+                                                      {"E_d_pf_final_frac", 0.31},
+                                                      {"E_d_pb_final_frac", 0.012},
+                                                      {"psi_e", 0.31},
+                                                      {"psi_m", 0.52}};
+    bb::json::Object values, errors;
+    for (const auto& [m, v] : ref) {
+        const bool done = status == "done";
+        auto it = err.find(m);
+        const double e = it == err.end() ? 0.0 : it->second;
+        values[m] = done ? bb::json::Value(v * (1 + e)) : bb::json::Value(nullptr);
+        errors[m] = done ? bb::json::Value(e) : bb::json::Value(nullptr);
+    }
+    double max_abs = 0;
+    for (const char* m : {"F_R1_peak", "F_R2_peak", "runup_R1_max", "u_f_max", "h_f_max", "N_Fr"})
+        if (err.count(m)) max_abs = std::max(max_abs, std::fabs(err.at(m)));
+    const bool done = status == "done";
+    const bool has_wall = wall.is_number();
+    bb::json::Object r{
+        {"name", name},
+        {"ladder", ladder},
+        {"label", name + " (" + ladder + ")"},
+        {"base", ladder == "reference" ? bb::json::Value(nullptr) : bb::json::Value("E50GPa")},
+        {"status", status},
+        {"young_modulus", young},
+        {"dt", 1e-6 * std::sqrt(5e10 / young)},
+        {"dt_over_rayleigh", dt_tr},
+        {"periods", 1},
+        {"skin_diameters", name == "skin0.3" ? 0.3 : 0.1},
+        {"sample_interval", 0.001},
+        {"seed", 1},
+        {"wall_time", wall},
+        {"particle_steps", has_wall ? bb::json::Value(wall.number() * 6.0e7) : nullptr},
+        {"speedup", has_wall ? bb::json::Value(kTradeWallRef / wall.number()) : nullptr},
+        {"values", values},
+        {"error_vs_reference", errors},
+        {"effect_vs_base", errors},
+        {"max_abs_error", done ? bb::json::Value(max_abs) : nullptr},
+        {"max_abs_error_metric", done && !worst.empty() ? bb::json::Value(worst) : nullptr}};
+    return r;
+}
+
+inline void write_tradeoff(const fs::path& file, const std::string& case_name,
+                           const std::string& reference = "E50GPa",
+                           const std::string& note = "paper physics at 1 baffle period") {
+    using bb::json::Array;
+    using bb::json::Value;
+    Array metrics, headline;
+    for (const char* m :
+         {"F_R1_peak", "F_R2_peak", "runup_R1_max", "u_f_max", "h_f_max", "N_Fr", "E_k_max_frac",
+          "E_d_pp_final_frac", "E_d_pf_final_frac", "E_d_pb_final_frac", "psi_e", "psi_m"})
+        metrics.push_back(m);
+    for (size_t i = 0; i < 6; ++i) headline.push_back(metrics[i]);
+    Array rungs{
+        // As the writer does: the first headline metric named at a max error of 0.
+        trade_rung(reference, "reference", "done", 5e10, 0.166, kTradeWallRef, {}, "F_R1_peak"),
+        trade_rung("E5GPa", "young", "done", 5e9, 0.166, kTradeWallE5,
+                   {{"F_R1_peak", 0.052},
+                    {"F_R2_peak", -0.031},
+                    {"runup_R1_max", 0.012},
+                    {"u_f_max", 0.004},
+                    {"h_f_max", -0.0035},
+                    {"N_Fr", 0.008},
+                    {"E_k_max_frac", 0.021},
+                    {"psi_e", -0.15}},
+                   "F_R1_peak"),
+        trade_rung("skin0.3", "skin", "done", 5e10, 0.166, kTradeWallSkin,
+                   {{"F_R1_peak", 0.02}, {"N_Fr", -0.07}}, "N_Fr"),
+        trade_rung("quick", "profile", "done", 5e7, 0.166, kTradeWallQuick,
+                   {{"F_R1_peak", 0.24}, {"F_R2_peak", 0.18}, {"N_Fr", -0.11}}, "F_R1_peak"),
+        trade_rung("dt0.5", "dt", "not run", 5e10, 0.083, Value(nullptr), {}, "")};
+    fs::create_directories(file.parent_path());
+    bb::json::write_file(file.string(), bb::json::Object{{"case", case_name},
+                                                         {"generated", "2026-12-14T06:10:00Z"},
+                                                         {"revision", "abc1234-trade"},
+                                                         {"machine", "fixture-host, 2 cores"},
+                                                         {"reference", reference},
+                                                         {"reference_note", note},
+                                                         {"metrics", metrics},
+                                                         {"headline_metrics", headline},
+                                                         {"rungs", rungs}});
 }
 
 }  // namespace bbtest

@@ -64,10 +64,13 @@ TEST(ReportHtml, RendersInHeadlessChromiumWithEmbeddedPngs) {
     bbtest::write_text(root / "results" / "fit.json",
                        R"({"source":"results","psi_e":{"coefficients":{"a":0.12,"b":0.03},)"
                        R"("std_errors":{"a":0.01,"b":0.002},"published":{"a":0.116,"b":0.0281}}})");
+    bbtest::write_tradeoff(root / "results" / "tradeoff" / "mono-d10-a35-baffle" / "tradeoff.json",
+                           "mono-d10-a35-baffle");
     bb::report::Options o;
     o.results_dir = (root / "results").string();
     o.out_dir = (root / "out").string();
     o.reference_dir = ref.string();
+    o.committed_tradeoff_dir = (root / "no-committed-tradeoff").string();
     const auto outcome = bb::report::run(o);
     ASSERT_TRUE(outcome.plots_available);
 
@@ -107,8 +110,13 @@ TEST(ReportHtml, RendersInHeadlessChromiumWithEmbeddedPngs) {
         ASSERT_GT(bytes.size(), 8u);
         EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
     }
-    // The fixture has data for all eight figures (2, 4, 5, 6, 8, 13, 15, 16).
-    EXPECT_EQ(images, 8);
+    // The fixture has data for all eight figures (2, 4, 5, 6, 8, 13, 15, 16) and one trade study.
+    EXPECT_EQ(images, 9);
+    // The Pareto plot sits in the trade-study section, after the case's table.
+    const size_t pareto = dom.find("<img alt=\"Pareto plot, mono-d10-a35-baffle");
+    ASSERT_NE(pareto, std::string::npos);
+    EXPECT_GT(pareto, dom.find("id=\"tradeoff-mono-d10-a35-baffle\""));
+    EXPECT_LT(pareto, dom.find("<h2>Fit (Eqs. 19–21)</h2>"));
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ struct Fixture {
         o.out_dir = out.string();
         o.reference_dir = ref.string();
         o.plots = plots;
+        o.committed_tradeoff_dir = (root / "no-committed-tradeoff").string();
         outcome = bb::report::run(o);
         diff = bb::json::parse_file((out / "diff.json").string());
     }
@@ -91,8 +92,9 @@ TEST(Report, SummaryCountsAndRunConditions) {
     EXPECT_EQ(s.at("Table 6").at("fail").number(), 1);
     EXPECT_EQ(s.at("Table 8").at("pass").number(), 3);
     EXPECT_EQ(s.at("Table 8").at("fail").number(), 0);
-    // The top-level layout of diff.json is exactly summary + rows.
-    EXPECT_EQ(f.diff.object().size(), 2u);
+    // The top-level layout of diff.json is exactly summary + rows + tradeoff (none here).
+    EXPECT_EQ(f.diff.object().size(), 3u);
+    EXPECT_EQ(f.diff.at("tradeoff").at("source").string(), "none");
 
     std::string all;
     for (const auto& l : f.outcome.summary_lines) all += l + "\n";
