@@ -25,6 +25,7 @@ Simulation make_bench_scene(const BenchOptions& opt) {
     cfg.y_lo = -0.15;
     cfg.y_hi = 0.15;
     cfg.threads = opt.threads;
+    cfg.label = "bench";  // watchdog messages start "bench: "; the limits keep their defaults
     Simulation sim(mt, cfg);
     sim.add_plane({0, 0, 0}, {0, 0, 1}, flume, "flume");
 

@@ -49,6 +49,10 @@ Simulation build_scene(const json::Value& scene) {
     cfg.ledger = scene.has("record") && scene.at("record").get_bool("energy", false);
     cfg.force_dt = scene.get_bool("force_dt", false);
     cfg.datum = vec_or(scene, "datum", {0, 0, 0});
+    cfg.label = scene.get("label", std::string());
+    cfg.max_overlap_ratio = scene.get("max_overlap_ratio", cfg.max_overlap_ratio);
+    cfg.max_energy_growth = scene.get("max_energy_growth", cfg.max_energy_growth);
+    cfg.energy_check_interval = scene.get("energy_check_interval", cfg.energy_check_interval);
     if (scene.has("periodic_y")) {
         const auto& a = scene.at("periodic_y").array("periodic_y");
         if (a.size() != 2) throw UserError("periodic_y: expected [y_lo, y_hi]");
@@ -115,9 +119,11 @@ Simulation build_scene(const json::Value& scene) {
     return sim;
 }
 
-SceneRun run_scene(const json::Value& scene, const std::string& output, int threads) {
+SceneRun run_scene(const json::Value& scene, const std::string& output, int threads,
+                   const std::string& label) {
     Simulation sim = build_scene(scene);
     if (threads > 0) sim.set_threads(threads);
+    if (!scene.has("label") && !label.empty()) sim.set_label(label);
     const double duration = scene.at("duration").number("duration");
     if (!(duration > 0)) throw UserError("duration must be > 0");
     const long long steps = static_cast<long long>(std::llround(duration / sim.dt()));
@@ -235,7 +241,7 @@ SceneRun run_scene_file(const std::string& path, const std::string& output_overr
     std::string out = output_override;
     if (out.empty()) out = scene.get("output", std::string());
     if (out.empty()) out = std::filesystem::path(path).replace_extension(".h5").string();
-    return run_scene(scene, out, threads);
+    return run_scene(scene, out, threads, path);
 }
 
 }  // namespace bb::engine

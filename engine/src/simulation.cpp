@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 
@@ -30,6 +31,11 @@ Simulation::Simulation(MaterialTable materials, SimulationConfig config)
     : mats_(std::move(materials)), cfg_(config) {
     if (!(cfg_.dt > 0)) throw UserError("time step must be > 0");
     if (!(cfg_.skin > 0)) throw UserError("neighbour skin must be > 0");
+    if (!(cfg_.max_overlap_ratio >= 0)) throw UserError("max_overlap_ratio must be >= 0");
+    if (!(cfg_.max_energy_growth >= 0)) throw UserError("max_energy_growth must be >= 0");
+    if (!(cfg_.energy_check_interval > 0)) throw UserError("energy_check_interval must be > 0");
+    energy_check_every_ =
+        std::max(1LL, static_cast<long long>(cfg_.energy_check_interval / cfg_.dt + 0.5));
     ledger_.class_names = {"particle-particle"};
     ledger_.normal.assign(1, 0.0);
     ledger_.tangential.assign(1, 0.0);
@@ -71,6 +77,7 @@ int64_t Simulation::add_particle(const Vec3& pos, double radius, int material, i
     max_radius_ = std::max(max_radius_, radius);
     need_rebuild_ = true;
     dt_checked_ = false;
+    energy_ref_set_ = false;
     return next_id_++;
 }
 
@@ -167,6 +174,10 @@ std::vector<RemovedParticle> Simulation::take_removed() {
     return out;
 }
 
+std::string Simulation::watchdog_prefix() const {
+    return cfg_.label.empty() ? std::string() : cfg_.label + ": ";
+}
+
 void Simulation::check_dt() {
     dt_checked_ = true;
     if (p_.size() == 0) return;
@@ -178,7 +189,55 @@ void Simulation::check_dt() {
                       "time step %.3g s is %.2f x the Rayleigh time T_R = %.3g s of the smallest "
                       "particle (limit %.2f); use a smaller dt or force it",
                       cfg_.dt, ratio, tr, cfg_.max_dt_over_rayleigh);
-        throw UserError(buf);
+        throw UserError(watchdog_prefix() + buf);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Watchdogs (SimulationConfig): numerical trouble stops the run, naming its cause.
+double Simulation::watched_energy() const {
+    return kinetic_energy() + potential_energy() + ledger_.dissipated_total() + ledger_.removed() +
+           ledger_.elastic;
+}
+
+void Simulation::throw_non_finite(const char* what) const {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "non-finite particle %s (NaN or inf) at t = %.6g s: a numerical instability "
+                  "(time step too large? dt/T_R = %.3g%s) or a non-finite initial state",
+                  what, time_, dt_over_rayleigh(), cfg_.force_dt ? ", forced" : "");
+    throw UserError(watchdog_prefix() + buf);
+}
+
+void Simulation::check_overlap() const {
+    const double ov = stats_.max_overlap_ratio;
+    if (cfg_.max_overlap_ratio > 0 && ov > cfg_.max_overlap_ratio) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "overlap reached %.6g of a radius at t = %.6g s (limit %.3g): the contact "
+                      "stiffness is too low or the time step too large (dt/T_R = %.3g); stiffen "
+                      "the material or shorten dt",
+                      ov, time_, cfg_.max_overlap_ratio, dt_over_rayleigh());
+        throw UserError(watchdog_prefix() + buf);
+    }
+}
+
+void Simulation::check_energy() {
+    const double e = watched_energy();
+    if (!energy_ref_set_) {
+        energy_ref_ = e;
+        energy_ref_set_ = true;
+        return;
+    }
+    if (energy_ref_ != 0 && e > energy_ref_ + cfg_.max_energy_growth * std::fabs(energy_ref_)) {
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      "energy grew by %.3g |E_0| (limit %.3g; E_0 = %.4g J, now %.4g J: E_k + E_p "
+                      "+ E_d + E_r + E_s) at t = %.6g s in a system that can only lose it: the "
+                      "time step is too large (dt/T_R = %.3g%s); use a smaller dt",
+                      (e - energy_ref_) / std::fabs(energy_ref_), cfg_.max_energy_growth,
+                      energy_ref_, e, time_, dt_over_rayleigh(), cfg_.force_dt ? ", forced" : "");
+        throw UserError(watchdog_prefix() + buf);
     }
 }
 
@@ -235,8 +294,7 @@ void Simulation::rebuild() {
     for (int32_t i : keep) {
         const Vec3& x = p_.pos[static_cast<size_t>(i)];
         if (!(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z)))
-            throw UserError("non-finite particle position at t = " + std::to_string(time_) +
-                            " s (numerical instability: time step too large?)");
+            throw_non_finite("position");
         lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
         hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
         rmax = std::max(rmax, p_.radius[static_cast<size_t>(i)]);
@@ -688,9 +746,7 @@ void Simulation::drift() {
             ++leaving;
         }
     }
-    if (bad)
-        throw UserError("non-finite particle state at t = " + std::to_string(time_) +
-                        " s (numerical instability: time step too large?)");
+    if (bad) throw_non_finite("state");
     const double half_skin = 0.5 * cfg_.skin;
     if (maxd2 > half_skin * half_skin) need_rebuild_ = true;
     // Deleting at once would rebuild every step while the flow drains; a particle past the
@@ -703,6 +759,7 @@ void Simulation::step(long long nsteps) {
     // Forces of the previous step drive the first half kick; before the first step they are
     // zero (a run starts without contact forces evaluated).
     if (!dt_checked_) check_dt();
+    const bool watch_energy = cfg_.ledger && cfg_.max_energy_growth > 0;
     for (long long s = 0; s < nsteps; ++s) {
         auto t0 = Clock::now();
         drift();  // first half kick + drift
@@ -718,6 +775,14 @@ void Simulation::step(long long nsteps) {
         ++steps_since_build_;
         stats_.steps++;
         stats_.particle_steps += static_cast<double>(p_.size());
+        check_overlap();
+        // E_0 at the end of the first step (or of the first after an edit), then every
+        // energy_check_every_ steps.
+        if (watch_energy &&
+            (!energy_ref_set_ || ++steps_since_energy_check_ >= energy_check_every_)) {
+            steps_since_energy_check_ = 0;
+            check_energy();
+        }
     }
 }
 

@@ -22,10 +22,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Bump when the scene or a probe definition changes: results then read as stale.
 constexpr int kProbeVersion = 2;
-// The run stops when an overlap exceeds this fraction of the smaller radius (numerical trouble).
-constexpr double kMaxOverlapRatio = 0.3;
-// ... or when the energy in the ledger exceeds E_0 by this fraction.
-constexpr double kEnergyGrowthLimit = 0.10;
 // M1 averages need at least this many particles per baffle period (saltating front particles alone
 // can set a spurious u_f maximum, DESIGN.md §1).
 constexpr int kM1MinPerPeriod = 10;
@@ -128,6 +124,11 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     cfg.datum = {flume::kEndX, 0, 0};
     cfg.threads = opt.threads;
     cfg.force_dt = f.force_dt;
+    // The engine's watchdogs at their default limits (overlap 0.3 R, energy growth 10 % of E_0,
+    // non-finite state) stop the run naming the case; the energy is checked as often as sampled.
+    // Nothing is written then: the results file is written only at the end.
+    cfg.label = c.name;
+    cfg.energy_check_interval = f.sample_interval;
     engine::Simulation sim(mt, cfg);
     sim.add_box({-0.05, -1, -0.05}, {flume::kEndX, 1, 0}, mf, "flume");  // base, ends at the outlet
     sim.add_plane({0, 0, 0}, {1, 0, 0}, mf, "flume");                    // back wall
@@ -273,22 +274,9 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
             const double closure = std::fabs(e0 - (ep + ek + pp + pf + pb + L.removed())) / e0;
             max_closure = std::max(max_closure, closure);
             ek_max = std::max(ek_max, ek);
-            // Watchdog: the system can only lose energy. The ledger's own closure error (reported)
-            // is a few per cent at the softened profiles; an instability is far larger.
-            const double total = ep + ek + pp + pf + pb + L.removed() + L.elastic;
-            if (total > e0 * (1 + kEnergyGrowthLimit))
-                throw UserError(c.name + ": energy grew to " + std::to_string(total / e0) +
-                                " E_0 at t = " + std::to_string(sim.time()) +
-                                " s in a system that can only lose it (time step too large?)");
         } else {
             ek_max = std::max(ek_max, sim.kinetic_energy());
         }
-        if (sim.stats().max_overlap_ratio > kMaxOverlapRatio)
-            throw UserError(c.name + ": overlap reached " +
-                            std::to_string(sim.stats().max_overlap_ratio) +
-                            " of a radius at t = " + std::to_string(sim.time()) + " s (limit " +
-                            std::to_string(kMaxOverlapRatio) +
-                            "): the contact stiffness is too low or the time step too large");
     };
 
     if (opt.verbose)

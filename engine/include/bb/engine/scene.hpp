@@ -18,8 +18,11 @@ struct SceneRun {
 
 // Builds the simulation a scene describes (throws bb::UserError naming the bad key).
 Simulation build_scene(const json::Value& scene);
-// Runs it and writes the HDF5 output (final states, requested time series).
-SceneRun run_scene(const json::Value& scene, const std::string& output, int threads = 0);
+// Runs it and writes the HDF5 output (final states, requested time series). A watchdog that
+// fires (SimulationConfig) throws bb::UserError before anything is written; its message starts
+// with the scene's `label`, else with `label` here (run_scene_file passes the file's path).
+SceneRun run_scene(const json::Value& scene, const std::string& output, int threads = 0,
+                   const std::string& label = "");
 SceneRun run_scene_file(const std::string& path, const std::string& output_override,
                         int threads = 0);
 

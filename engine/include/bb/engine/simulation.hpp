@@ -37,7 +37,24 @@ struct SimulationConfig {
     // Δt above max_dt_over_rayleigh · T_R is refused unless force_dt is set.
     double max_dt_over_rayleigh = 1.0;
     bool force_dt = false;
-    int threads = 0;  // 0: OpenMP default
+    // Watchdogs. Each stops the run with a bb::UserError naming the cause, the value, the limit,
+    // t and the likely remedy, prefixed with `label` (e.g. the case name) when it is not empty;
+    // so are the Δt refusal above and the non-finite-state check (always on).
+    std::string label;
+    // Any contact's overlap δ / min(R_i, R_j) above this, checked after every force
+    // evaluation (0 disables).
+    double max_overlap_ratio = 0.3;
+    // With the ledger on: E_k + E_p + E_d + E_r + E_s above E_0 + max_energy_growth · |E_0|,
+    // where E_0 is that total at the end of the first step (taken again at the first step after
+    // particles are added, gravity or the datum change, or invalidate()). The contacts can only
+    // dissipate, so growth is numerical (0 disables; so does E_0 = 0). Checked once every
+    // energy_check_interval of simulated time (at least every step; one O(N) pass per check).
+    // Mid-contact the ledger's total runs ahead of E_0 by O(Δt): where one contact carries all
+    // the energy (a single impact) it reads up to 5 % high at Δt = 0.24 T_R, e = 0.5, and 12 %
+    // at e = 0.1 (22 % and 59 % at Δt = T_R); in a flow the contacts hold a small share of it.
+    double max_energy_growth = 0.10;
+    double energy_check_interval = 1e-3;  // s
+    int threads = 0;                      // 0: OpenMP default
     // Scenes with fewer particles run on one thread (results are identical either way).
     int parallel_min_particles = 2048;
 };
@@ -86,16 +103,25 @@ class Simulation {
     int add_plane(const Vec3& point, const Vec3& normal, int material, const std::string& tag);
     int add_box(const Vec3& lo, const Vec3& hi, int material, const std::string& tag);
     void remove_wall(int wall);
-    void set_gravity(const Vec3& g) { cfg_.gravity = g; }
+    void set_gravity(const Vec3& g) {
+        cfg_.gravity = g;
+        energy_ref_set_ = false;
+    }
     void set_periodic_y(bool on, double y_lo, double y_hi);
     void set_outlet(bool on, double x) {
         cfg_.outlet = on;
         cfg_.outlet_x = x;
     }
     void set_threads(int t) { cfg_.threads = t; }
-    void set_datum(const Vec3& d) { cfg_.datum = d; }
+    void set_datum(const Vec3& d) {
+        cfg_.datum = d;
+        energy_ref_set_ = false;
+    }
+    // Prefix of every watchdog message (SimulationConfig::label).
+    void set_label(const std::string& label) { cfg_.label = label; }
 
-    // Advances n steps. The first call checks Δt against the Rayleigh time.
+    // Advances n steps. The first call checks Δt against the Rayleigh time; every step runs the
+    // watchdogs of SimulationConfig (bb::UserError when one fires).
     void step(long long n = 1);
 
     double time() const { return time_; }
@@ -118,10 +144,14 @@ class Simulation {
     double dt_over_rayleigh() const { return cfg_.dt / min_rayleigh_time(); }
     // Outlet deletions since the last call.
     std::vector<RemovedParticle> take_removed();
-    // Forces a neighbour-list rebuild at the next step (e.g. after editing particle state).
-    void invalidate() { need_rebuild_ = true; }
+    // Forces a neighbour-list rebuild at the next step (e.g. after editing particle state) and
+    // takes the energy watchdog's E_0 again at the next step.
+    void invalidate() {
+        need_rebuild_ = true;
+        energy_ref_set_ = false;
+    }
     // Direct access for scene set-up (e.g. to zero velocities after settling). Call invalidate()
-    // after changing positions.
+    // after changing positions or velocities.
     Particles& particles_mut() { return p_; }
 
   private:
@@ -132,6 +162,11 @@ class Simulation {
     void half_kick();
     void drift();
     void check_dt();
+    double watched_energy() const;  // E_k + E_p + E_d + E_r + E_s (ledger on)
+    void check_overlap() const;
+    [[noreturn]] void throw_non_finite(const char* what) const;
+    void check_energy();
+    std::string watchdog_prefix() const;
     int thread_count() const;
     int ledger_class_for(const std::string& tag);
     int add_wall(Wall w, int material, const std::string& tag);
@@ -147,6 +182,9 @@ class Simulation {
     int64_t next_id_ = 0;
     bool need_rebuild_ = true;
     bool dt_checked_ = false;
+    bool energy_ref_set_ = false;
+    double energy_ref_ = 0;  // E_0 of the energy watchdog
+    long long energy_check_every_ = 1, steps_since_energy_check_ = 0;
     bool rolling_ = false;
     double max_radius_ = 0;
     long long steps_since_build_ = 0;
