@@ -198,10 +198,10 @@ void register_experiment_commands(CLI::App& app) {
         const int threads = *tpj > 0 ? *tpj : std::max(1, static_cast<int>(cores) / *jobs);
         const double rate = 8e6 * std::min<double>(cores, *jobs * threads);  // measured bench order
         std::printf(
-            "sweep: %zu cases, %zu to run (%zu current), fidelity %s; at most %.2e particle-steps, "
-            "<= %.1f h at ~%.0e particle-steps/s\n",
-            cases.size(), todo.size(), cases.size() - todo.size(), f.name.c_str(), psteps,
-            psteps / rate / 3600, rate);
+            "sweep: %zu cases, %zu to run (%zu current), fidelity %s (%s); at most %.2e "
+            "particle-steps, <= %.1f h at ~%.0e particle-steps/s\n",
+            cases.size(), todo.size(), cases.size() - todo.size(), f.name.c_str(),
+            profile_measurement(f).c_str(), psteps, psteps / rate / 3600, rate);
         std::fflush(stdout);
         if (*slurm) {
             if (todo.empty()) {
@@ -384,6 +384,15 @@ void register_experiment_commands(CLI::App& app) {
                 for (size_t k = 0; k < queue.size() && static_cast<int>(running.size()) < jobs; ++k)
                     if (!started[k] && !busy_packing(queue[k])) {
                         const Job& j = queue[k];
+                        // Another trade study may have run it, or be running it, meanwhile.
+                        const std::string res = result_path(j.o.out_dir, j.c->name);
+                        if (result_is_current(res, *j.c, fidelity_for(j.o)) ||
+                            RunLock::held_elsewhere(res)) {
+                            started[k] = true;
+                            std::printf("  skipped %s / %s: done or running elsewhere\n",
+                                        j.c->name.c_str(), j.r->name.c_str());
+                            continue;
+                        }
                         const std::string log =
                             (std::filesystem::path(j.o.out_dir) / (j.c->name + ".log")).string();
                         running[spawn_logged(run_command_line(j.c->name, j.o), log)] = k;

@@ -79,6 +79,7 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
     cfg.skin = f.skin_diameters * c.min_diameter();
     cfg.threads = threads;
     cfg.force_dt = f.force_dt;
+    cfg.label = c.name + " (packing)";
     engine::Simulation sim(mt, cfg);
     const double W = f.width();
     sim.add_plane({0, 0, 0}, {0, 0, 1}, mf, "flume");

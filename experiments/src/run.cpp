@@ -1,5 +1,7 @@
 #include "run.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +16,7 @@
 #include "flume.hpp"
 #include "hash.hpp"
 #include "io/error.hpp"
+#include "tradeoff.hpp"
 
 namespace bb::exp {
 
@@ -74,6 +77,32 @@ std::string git_revision() {
     return out.empty() ? "unknown" : out;
 }
 
+RunLock::RunLock(const std::string& result) {
+    std::filesystem::create_directories(std::filesystem::path(result).parent_path());
+    const std::string path = result + ".lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT, 0644);
+    if (fd_ < 0) throw UserError("cannot create the lock file " + path);
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+        ::close(fd_);
+        fd_ = -1;
+        throw UserError("another run is writing " + result + " (lock " + path +
+                        " is held): wait for it or stop it");
+    }
+}
+
+RunLock::~RunLock() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+bool RunLock::held_elsewhere(const std::string& result) {
+    const std::string path = result + ".lock";
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) return false;
+    const bool busy = flock(fd, LOCK_EX | LOCK_NB) != 0;
+    ::close(fd);
+    return busy;
+}
+
 namespace {
 // Reorders `v` (a scratch buffer).
 double percentile(std::vector<double>& v, double q) {
@@ -97,6 +126,9 @@ std::string fmt_time(double s) {
 
 std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out) {
     const Fidelity f = fidelity_for(opt);
+    // One run per results file at a time: a second sweep or trade study on the same folder is
+    // refused instead of racing on the file (the lock goes with the process, however it ends).
+    const RunLock lock(result_path(opt.out_dir, c.name));
     const auto wall0 = std::chrono::steady_clock::now();
     Packing pk = settled_packing(c, f, opt.cache_dir, opt.threads, opt.verbose);
     // Preparing a packing is paid once per size distribution and fidelity (it is cached): the
@@ -281,8 +313,8 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
 
     if (opt.verbose)
         std::printf("%s: %zu spheres, fidelity %s (%s), dt %.3g s, dt/T_R %.3f, width %.1f m\n",
-                    c.name.c_str(), pk.pos.size(), f.name.c_str(), f.measured_error.c_str(), cfg.dt,
-                    dt_tr, W);
+                    c.name.c_str(), pk.pos.size(), f.name.c_str(), profile_measurement(f).c_str(),
+                    cfg.dt, dt_tr, W);
     const bool tty = isatty(fileno(stdout));
     auto last_print = std::chrono::steady_clock::now();
     sample();

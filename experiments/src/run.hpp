@@ -48,6 +48,20 @@ std::string parameter_key(const Case& c, const Fidelity& f);
 Fidelity fidelity_for(const RunOptions& opt);
 std::string result_path(const std::string& out_dir, const std::string& case_name);
 
+// An advisory lock (flock) on <result>.lock for the life of a run: a second run into the same
+// file is refused with a clear error. Released when the process ends, however it ends.
+class RunLock {
+  public:
+    explicit RunLock(const std::string& result);
+    ~RunLock();
+    RunLock(const RunLock&) = delete;
+    RunLock& operator=(const RunLock&) = delete;
+    static bool held_elsewhere(const std::string& result);  // another process holds it now
+
+  private:
+    int fd_ = -1;
+};
+
 // Runs the case and writes the results file atomically; returns its path.
 std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out = nullptr);
 

@@ -148,11 +148,13 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
             g.settings["end_reason"] = file.attr_string("end_reason");
             g.settings["wall_time_includes_packing"] = !file.has_attr("packing_time");
             g.status = "done";
+        } else if (RunLock::held_elsewhere(path)) {
+            g.status = "running";
         } else if (std::filesystem::exists(path)) {
             g.status = "stale";
         } else if (std::filesystem::exists(
                        (std::filesystem::path(o.out_dir) / (c.name + ".log")).string())) {
-            g.status = "failed or running (see log)";
+            g.status = "failed (see log)";
         }
         got[r.name] = std::move(g);
     }
@@ -223,6 +225,39 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
                         {"metrics", metrics},
                         {"headline_metrics", headline},
                         {"rungs", rungs}};
+}
+
+std::string profile_measurement(const Fidelity& f) {
+    std::string out;
+    std::error_code ec;
+    const auto dir = std::filesystem::path(experiments_dir()) / "tradeoff";
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+        if (e.path().extension() == ".json" && e.path().filename() != "ladders.json")
+            files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& path : files) {
+        json::Value t;
+        try {
+            t = json::parse_file(path.string());
+        } catch (const UserError&) {
+            continue;  // a broken trade file must not stop a run; the report flags it
+        }
+        if (!t.has("rungs") || !t.at("reference").is_string()) continue;
+        for (const auto& r : t.at("rungs").array()) {
+            if (r.get("ladder", std::string()) != "profile" ||
+                r.get("name", std::string()) != f.name || r.get("status", std::string()) != "done")
+                continue;
+            char b[256];
+            std::snprintf(
+                b, sizeof b, "%s%.0f%% max headline error (%s), %.1fx faster than %s, on %s",
+                out.empty() ? "measured: " : "; ", 100 * num(r.at("max_abs_error")),
+                r.get("max_abs_error_metric", std::string("?")).c_str(), num(r.at("speedup")),
+                t.at("reference").string().c_str(), t.at("case").string().c_str());
+            out += b;
+        }
+    }
+    return out.empty() ? f.measured_error : out;
 }
 
 std::string tradeoff_table(const json::Value& t) {

@@ -40,6 +40,11 @@ std::string rung_result(const std::string& out_root, const Case& c, const Rung& 
 json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string& out_root,
                              const std::string& cache_dir);
 
+// What the committed trade study (experiments/tradeoff/<case>.json) measured for a profile: its
+// largest headline error against the reference and its speed-up, per case; the profile's
+// measured_error text of fidelity.json when no trade file has that profile's rung.
+std::string profile_measurement(const Fidelity& f);
+
 // The table `bafflebench tradeoff` prints.
 std::string tradeoff_table(const json::Value& t);
 

@@ -148,3 +148,23 @@ TEST(Tradeoff, SkinAndDtOverridesShareThePacking) {
     o.seed = 2;  // another seed is another packing
     EXPECT_NE(packing_path(c, base, "cache"), packing_path(c, fidelity_for(o), "cache"));
 }
+
+TEST(RunLock, ASecondRunIntoTheSameFileIsRefusedUntilTheFirstEnds) {
+    const auto dir = std::filesystem::temp_directory_path() / "bb_test_runlock";
+    std::filesystem::remove_all(dir);
+    const std::string res = (dir / "case.h5").string();
+    EXPECT_FALSE(RunLock::held_elsewhere(res));
+    {
+        const RunLock first(res);
+        EXPECT_TRUE(RunLock::held_elsewhere(res));
+        try {
+            const RunLock second(res);
+            FAIL() << "a second lock on the same results file was granted";
+        } catch (const UserError& e) {
+            EXPECT_NE(std::string(e.what()).find("another run is writing"), std::string::npos);
+        }
+    }
+    EXPECT_FALSE(RunLock::held_elsewhere(res));  // released with its owner
+    EXPECT_NO_THROW(RunLock{res});
+    std::filesystem::remove_all(dir);
+}
