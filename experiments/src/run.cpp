@@ -385,6 +385,11 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     rec.attrs_num["particle_steps_per_s"] =
         sim.stats().particle_steps / std::max(wall - packing_time, 1e-9);
     rec.attrs_num["max_overlap_ratio"] = sim.stats().max_overlap_ratio;
+    // Where the run's time went (the skin trades neighbour rebuilds against pairs per step).
+    rec.attrs_num["neighbour_rebuilds"] = static_cast<double>(sim.stats().rebuilds);
+    rec.attrs_num["time_force"] = sim.stats().time_force;
+    rec.attrs_num["time_neighbour"] = sim.stats().time_neighbor;
+    rec.attrs_num["time_integrate"] = sim.stats().time_integrate;
     rec.attrs_num["energy_closure_error"] = cfg.ledger ? max_closure : kNaN;
     rec.attrs_num["threads"] = opt.threads;
     rec.attrs_num["particles_initial"] = static_cast<double>(pk.pos.size());
