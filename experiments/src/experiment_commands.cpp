@@ -306,17 +306,27 @@ void register_experiment_commands(CLI::App& app) {
         std::vector<const Case*> cases;
         for (const auto& n : to->cases.empty() ? L.cases : to->cases)
             cases.push_back(&find_case(n));
-        std::vector<const Rung*> rungs;
-        for (const auto& n : to->rungs) rungs.push_back(&L.rung(n));
+        for (const auto& n : to->rungs) L.rung(n);  // unknown names are errors
         std::set<std::string> ladders;
         for (const auto& r : L.rungs) ladders.insert(r.ladder);
         for (const auto& l : to->ladders)
             if (!ladders.count(l)) throw UserError("unknown ladder '" + l + "'");
-        if (rungs.empty())
-            for (const auto& r : L.rungs)
-                if (to->ladders.empty() ||
-                    std::count(to->ladders.begin(), to->ladders.end(), r.ladder))
-                    rungs.push_back(&r);
+        // A case's rungs: those named with --rung, else the case's list in the ladder file,
+        // narrowed to the --ladder ones.
+        auto rungs_of = [&](const Case* c) {
+            std::vector<const Rung*> out;
+            for (const Rung* r : L.rungs_for(c->name))
+                if ((to->rungs.empty() ||
+                     std::count(to->rungs.begin(), to->rungs.end(), r->name)) &&
+                    (to->ladders.empty() ||
+                     std::count(to->ladders.begin(), to->ladders.end(), r->ladder)))
+                    out.push_back(r);
+            return out;
+        };
+        size_t n_rungs = 0;
+        for (const Case* c : cases) n_rungs += rungs_of(c).size();
+        if (n_rungs == 0)
+            throw UserError("no rung of the ladder file matches these cases, --rung and --ladder");
         // The queue: (case, rung) pairs without a current result, costliest first.
         struct Job {
             const Case* c;
@@ -327,7 +337,7 @@ void register_experiment_commands(CLI::App& app) {
         };
         std::vector<Job> queue;
         for (const Case* c : cases)
-            for (const Rung* r : rungs) {
+            for (const Rung* r : rungs_of(c)) {
                 RunOptions o = rung_options(*r, *c, to->out, to->cache, to->threads);
                 const Fidelity f = fidelity_for(o);
                 const std::string path = result_path(o.out_dir, c->name);
@@ -350,14 +360,14 @@ void register_experiment_commands(CLI::App& app) {
         const int jobs =
             to->jobs > 0 ? to->jobs : std::max(1, static_cast<int>(cores) / to->threads);
         std::printf(
-            "tradeoff: %zu case(s) x %zu rung(s); %zu to run, ~%.2e particle-steps "
+            "tradeoff: %zu case(s), %zu rung(s) in all; %zu to run, ~%.2e particle-steps "
             "(~%.1f h at 8e6 particle-steps/s per thread, %d at once)\n",
-            cases.size(), rungs.size(), queue.size(), total,
-            total / (8e6 * to->threads * jobs) / 3600, jobs);
+            cases.size(), n_rungs, queue.size(), total, total / (8e6 * to->threads * jobs) / 3600,
+            jobs);
         if (to->list) {
             for (const Case* c : cases) {
                 std::printf("\n%s\n", c->name.c_str());
-                for (const Rung* r : rungs) {
+                for (const Rung* r : rungs_of(c)) {
                     const RunOptions o = rung_options(*r, *c, to->out, to->cache, to->threads);
                     const Fidelity f = fidelity_for(o);
                     const bool cur = result_is_current(result_path(o.out_dir, c->name), *c, f);

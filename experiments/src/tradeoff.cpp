@@ -41,10 +41,27 @@ const Rung& Ladders::rung(const std::string& name) const {
 
 Ladders parse_ladders(const json::Value& doc, const std::string& source) {
     Ladders L;
-    L.cases = strings(doc.at("cases"), source + ": cases");
+    for (const auto& v : doc.at("cases").array(source + ": cases")) {
+        if (v.is_string()) {
+            L.cases.push_back(v.string());
+            continue;
+        }
+        const std::string name = v.at("name").string(source + ": case name");
+        L.cases.push_back(name);
+        if (v.has("rungs")) L.case_rungs[name] = strings(v.at("rungs"), source + ": " + name);
+    }
     L.reference = strings(doc.at("reference"), source + ": reference");
     L.metrics = strings(doc.at("metrics"), source + ": metrics");
-    L.headline_metrics = strings(doc.at("headline_metrics"), source + ": headline_metrics");
+    const json::Value& h = doc.at("headline_metrics");
+    if (h.is_array())
+        L.headline[""] = strings(h, source + ": headline_metrics");
+    else
+        for (const auto& [variant, list] : h.object(source + ": headline_metrics"))
+            L.headline[variant] = strings(list, source + ": headline_metrics." + variant);
+    for (const auto& [variant, list] : L.headline)
+        for (const auto& m : list)
+            if (!std::count(L.metrics.begin(), L.metrics.end(), m))
+                throw UserError(source + ": headline metric '" + m + "' is not in metrics");
     std::set<std::string> names;
     for (const auto& v : doc.at("rungs").array(source + ": rungs")) {
         Rung r;
@@ -74,7 +91,28 @@ Ladders parse_ladders(const json::Value& doc, const std::string& source) {
     for (const auto& n : L.reference)
         if (!names.count(n)) throw UserError(source + ": unknown reference rung '" + n + "'");
     for (const auto& c : L.cases) find_case(c);
+    for (const auto& [c, list] : L.case_rungs)
+        for (const auto& n : list)
+            if (!names.count(n))
+                throw UserError(source + ": case " + c + " lists unknown rung '" + n + "'");
     return L;
+}
+
+std::vector<const Rung*> Ladders::rungs_for(const std::string& case_name) const {
+    std::vector<const Rung*> out;
+    const auto it = case_rungs.find(case_name);
+    for (const auto& r : rungs)
+        if (it == case_rungs.end() || std::count(it->second.begin(), it->second.end(), r.name))
+            out.push_back(&r);
+    return out;
+}
+
+const std::vector<std::string>& Ladders::headline_for(const Case& c) const {
+    const auto it = headline.find(c.variant);
+    if (it != headline.end()) return it->second;
+    const auto all = headline.find("");
+    if (all != headline.end()) return all->second;
+    throw UserError("the ladder file has no headline metrics for " + c.variant + " cases");
 }
 
 Ladders load_ladders() {
@@ -122,7 +160,10 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
         json::Object settings;
     };
     std::map<std::string, Got> got;
-    for (const auto& r : L.rungs) {
+    const std::vector<const Rung*> mine = L.rungs_for(c.name);
+    const std::vector<std::string>& headline_metrics = L.headline_for(c);
+    for (const Rung* rp : mine) {
+        const Rung& r = *rp;
         Got g;
         const RunOptions o = rung_options(r, c, out_root, cache_dir, 1);
         const Fidelity f = fidelity_for(o);
@@ -168,7 +209,8 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
         return std::isfinite(v) && std::isfinite(r) && r != 0 ? (v - r) / std::fabs(r) : kNaN;
     };
     json::Array rungs;
-    for (const auto& r : L.rungs) {
+    for (const Rung* rp : mine) {
+        const Rung& r = *rp;
         const Got& g = got[r.name];
         json::Object o{{"name", r.name},
                        {"ladder", r.ladder},
@@ -192,7 +234,7 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
             err[m] = num_or_null(e);
             eff[m] = num_or_null(gb && gb->status == "done" ? rel(v, gb->values.at(m)) : kNaN);
             if (std::isfinite(e) &&
-                std::count(L.headline_metrics.begin(), L.headline_metrics.end(), m) &&
+                std::count(headline_metrics.begin(), headline_metrics.end(), m) &&
                 std::fabs(e) > max_err) {
                 max_err = std::fabs(e);
                 max_metric = m;
@@ -207,7 +249,7 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
     }
     json::Array metrics, headline;
     for (const auto& m : L.metrics) metrics.push_back(m);
-    for (const auto& m : L.headline_metrics) headline.push_back(m);
+    for (const auto& m : headline_metrics) headline.push_back(m);
     std::string note;
     if (ref.empty())
         note = "no reference rung has a current result: errors cannot be computed";

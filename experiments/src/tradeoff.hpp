@@ -2,6 +2,7 @@
 // The speed-against-accuracy study (issue 7): ladders of fidelity knobs as data
 // (experiments/tradeoff/ladders.json), each rung a run of the case compared with the reference.
 // Output format: experiments/RESULTS_FORMAT.md, "Trade study".
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,10 +20,16 @@ struct Rung {
 
 struct Ladders {
     std::vector<std::string> cases;
+    std::map<std::string, std::vector<std::string>> case_rungs;  // a case's subset (absent: all)
     std::vector<std::string> reference;  // rung names, the first one done is the reference
-    std::vector<std::string> metrics, headline_metrics;
+    std::vector<std::string> metrics;
+    // Headline metrics by variant ("baffle", "free"; "" for every case): a baffle run's M1 depth
+    // is the pile-up in front of R1, so Table 3's u_f, h_f, N_Fr are headline on the free twin.
+    std::map<std::string, std::vector<std::string>> headline;
     std::vector<Rung> rungs;
     const Rung& rung(const std::string& name) const;  // throws UserError listing the names
+    std::vector<const Rung*> rungs_for(const std::string& case_name) const;
+    const std::vector<std::string>& headline_for(const Case& c) const;
 };
 
 // Parses and checks a ladder file (unknown override keys, bases and references are errors).
