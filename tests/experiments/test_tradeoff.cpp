@@ -27,6 +27,13 @@ const char* kTwoRungs =
        {"name": "B", "ladder": "young", "base": "A", "overrides": {"periods": 1, "young": 5e8, "young_floor": 5e7}},
        {"name": "C", "ladder": "dt", "base": "B", "overrides": {"periods": 1, "young": 5e8, "young_floor": 5e7, "dt_over_rayleigh": 0.3}})";
 
+// T_R of the case's smallest particle at the profile's stiffness (the engine's dt/T_R = 1).
+double rayleigh_dt_limit_for_test(const Case& c, const Fidelity& f) {
+    int mp, mf, mb;
+    const engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
+    return engine::rayleigh_time(0.5 * c.min_diameter(), mt.material(mp));
+}
+
 // A results file for rung r of case c with the given summary values, as a run writes it.
 void fake_result(const Rung& r, const Case& c, const std::string& root, double f1, double uf,
                  double wall, double packing) {
@@ -166,5 +173,38 @@ TEST(RunLock, ASecondRunIntoTheSameFileIsRefusedUntilTheFirstEnds) {
     }
     EXPECT_FALSE(RunLock::held_elsewhere(res));  // released with its owner
     EXPECT_NO_THROW(RunLock{res});
+    std::filesystem::remove_all(dir);
+}
+
+TEST(RunWatchdog, AnUnstableRunStopsNamingCaseAndCauseAndLeavesNoResult) {
+    // The smoke profile's packing (prepared at its stable nominal dt), then the run forced to a dt
+    // far past the Rayleigh limit: the engine's watchdog must stop it, name the case, and no
+    // results file (nor a partial one) may remain.
+    const auto dir = std::filesystem::temp_directory_path() / "bb_test_run_watchdog";
+    std::filesystem::remove_all(dir);
+    const Case& c = find_case("mono-d10-a35-baffle");
+    RunOptions o;
+    o.fidelity = "smoke";
+    o.threads = 1;
+    o.verbose = false;
+    o.out_dir = (dir / "results").string();
+    o.cache_dir = (dir / "cache").string();
+    o.force_dt = true;
+    o.dt = 3 * rayleigh_dt_limit_for_test(c, load_fidelity("smoke"));
+    o.max_time = 0.2;
+    try {
+        run_case(c, o);
+        FAIL() << "a run at 3x the Rayleigh limit finished";
+    } catch (const UserError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find(c.name), std::string::npos) << m;
+        EXPECT_TRUE(m.find("overlap") != std::string::npos ||
+                    m.find("energy grew") != std::string::npos ||
+                    m.find("non-finite") != std::string::npos)
+            << m;
+    }
+    const std::string res = result_path(o.out_dir, c.name);
+    EXPECT_FALSE(std::filesystem::exists(res));
+    EXPECT_FALSE(std::filesystem::exists(res + ".part"));
     std::filesystem::remove_all(dir);
 }
