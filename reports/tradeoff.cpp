@@ -252,10 +252,15 @@ std::vector<std::string> pareto_front(const TradeStudy& study) {
 }
 
 std::optional<double> realisation_scatter(const TradeStudy& study) {
+    // Another seed of its base's settings: what differs from the base is the realisation alone,
+    // so the scatter is the largest headline |effect_vs_base|, not the error against the reference
+    // (which holds the settings' own error too).
     std::optional<double> s;
     for (const auto& r : study.rungs)
-        if (r.ladder == "realisation")
-            if (auto e = study.max_error(r)) s = std::max(s.value_or(0.0), *e);
+        if (r.ladder == "realisation" && r.done())
+            for (const auto& m : study.headline_metrics)
+                if (auto it = r.effect_vs_base.find(m); it != r.effect_vs_base.end())
+                    s = std::max(s.value_or(0.0), std::fabs(it->second));
     return s;
 }
 

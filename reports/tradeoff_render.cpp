@@ -209,7 +209,8 @@ std::string tradeoff_html(const TradeSet& set, const std::map<std::string, Trade
                          : html_escape(fr))
           << ".";
         if (auto sc = realisation_scatter(s))
-            h << " Seed-to-seed scatter (realisation rungs): max headline error "
+            h << " Seed-to-seed scatter (realisation rungs): max headline difference from the same "
+                 "settings with the first seed, "
               << percent(sc, false) << "; smaller errors do not distinguish settings.";
         h << "</p>\n";
         auto f = figures.find(s.case_name);
@@ -310,7 +311,8 @@ std::string tradeoff_markdown(const TradeSet& set,
            << (fr.empty() ? std::string("none (no done rung with a wall time and an error)") : fr)
            << ".";
         if (auto sc = realisation_scatter(s))
-            md << " Seed-to-seed scatter (realisation rungs): max headline error "
+            md << " Seed-to-seed scatter (realisation rungs): max headline difference from the "
+                  "same settings with the first seed, "
                << percent(sc, false) << "; smaller errors do not distinguish settings.";
         md << "\n\n";
         auto f = figures.find(s.case_name);

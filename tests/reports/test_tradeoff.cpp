@@ -267,9 +267,12 @@ TEST(ReportTradeoff, ParetoFrontRules) {
     };
     add("R", "reference", "done", 100.0, std::nullopt);  // no error given: 0 against itself
     add("A", "young", "done", 50.0, 0.1);
-    add("B", "dt", "done", 50.0, 0.1);             // ties with A: neither beats the other
-    add("C", "skin", "done", 60.0, 0.2);           // A is cheaper and more accurate
-    add("D", "realisation", "done", 40.0, 0.01);   // another seed: not a setting
+    add("B", "dt", "done", 50.0, 0.1);    // ties with A: neither beats the other
+    add("C", "skin", "done", 60.0, 0.2);  // A is cheaper and more accurate
+    // Another seed: not a setting. Its scatter is its difference from its base (same settings),
+    // over the headline metrics: 0.02, not its error against the reference (0.4) nor psi_e's.
+    add("D", "realisation", "done", 40.0, 0.4)->effect_vs_base = {
+        {"F_R1_peak", -0.02}, {"N_Fr", 0.015}, {"psi_e", 0.5}};
     add("E", "width", "failed", 10.0, 0.0);        // failed: not on the front whatever it says
     add("G", "young", "done", 5.0, std::nullopt);  // no error at all: cannot be placed
     // No max_abs_error in the file: the max of the headline errors (N_Fr -0.3), not of psi_e.
@@ -280,7 +283,7 @@ TEST(ReportTradeoff, ParetoFrontRules) {
     EXPECT_DOUBLE_EQ(*s.max_error(s.rungs.back()), 0.3);
     EXPECT_EQ(s.max_error_metric(s.rungs.back()), "N_Fr");
     ASSERT_TRUE(bb::report::realisation_scatter(s).has_value());
-    EXPECT_DOUBLE_EQ(*bb::report::realisation_scatter(s), 0.01);
+    EXPECT_DOUBLE_EQ(*bb::report::realisation_scatter(s), 0.02);
 }
 
 TEST(ReportTradeoff, PercentAndTimesFormats) {
