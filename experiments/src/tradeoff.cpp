@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <set>
 
@@ -193,9 +194,16 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
             g.status = "running";
         } else if (std::filesystem::exists(path)) {
             g.status = "stale";
-        } else if (std::filesystem::exists(
-                       (std::filesystem::path(o.out_dir) / (c.name + ".log")).string())) {
+        } else if (const std::string log =
+                       (std::filesystem::path(o.out_dir) / (c.name + ".log")).string();
+                   std::filesystem::exists(log)) {
+            // The run's own words: a watchdog's message says why (e.g. energy growth at a dt
+            // past the stability limit), which is the rung's result.
             g.status = "failed (see log)";
+            std::ifstream in(log);
+            for (std::string line; std::getline(in, line);)
+                if (const auto k = line.find("error: "); k != std::string::npos)
+                    g.status = "failed: " + line.substr(k + 7);
         }
         got[r.name] = std::move(g);
     }
@@ -253,10 +261,15 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
     std::string note;
     if (ref.empty())
         note = "no reference rung has a current result: errors cannot be computed";
-    else if (ref != L.reference.front())
-        note = "reference is rung '" + ref + "' (" + L.rung(ref).label + "): the rung '" +
-               L.reference.front() + "' has no current result";
-    else
+    else if (ref != L.reference.front()) {
+        std::string missing;
+        for (const auto& n : L.reference) {
+            if (n == ref) break;
+            missing += (missing.empty() ? "'" : ", '") + n + "'";
+        }
+        note = "reference is rung '" + ref + "' (" + L.rung(ref).label + "): " + missing + " ha" +
+               (missing.find(',') == std::string::npos ? "s" : "ve") + " no current result";
+    } else
         note = "reference is rung '" + ref + "' (" + L.rung(ref).label + ")";
     return json::Object{{"case", c.name},
                         {"generated", now_utc()},
