@@ -208,3 +208,28 @@ TEST(RunWatchdog, AnUnstableRunStopsNamingCaseAndCauseAndLeavesNoResult) {
     EXPECT_FALSE(std::filesystem::exists(res + ".part"));
     std::filesystem::remove_all(dir);
 }
+
+TEST(Tradeoff, CommittedMeasurementsAreOfTheProfilesAsShipped) {
+    // run, sweep and the report quote experiments/tradeoff/<case>.json for fast and quick: the
+    // quote is only true while the measured rung ran the profile as it is now. Change a profile
+    // and this fails until the trade study is re-run and re-committed.
+    const auto path =
+        std::filesystem::path(experiments_dir()) / "tradeoff" / "mono-d10-a35-baffle.json";
+    const json::Value t = json::parse_file(path.string());
+    for (const char* name : {"fast", "quick"}) {
+        const Fidelity f = load_fidelity(name);
+        const json::Value* rung = nullptr;
+        for (const auto& r : t.at("rungs").array())
+            if (r.at("name").string() == name) rung = &r;
+        ASSERT_NE(rung, nullptr) << name;
+        EXPECT_EQ(rung->at("status").string(), "done") << name;
+        EXPECT_DOUBLE_EQ(rung->at("young_modulus").number(), 50e9 * f.young_factor()) << name;
+        EXPECT_DOUBLE_EQ(rung->at("young_floor").number(), f.young_floor) << name;
+        // The JSON writer keeps 9 significant digits: a relative 1e-9 is its rounding.
+        EXPECT_NEAR(rung->at("dt").number(), f.time_step(), 1e-9 * f.time_step()) << name;
+        EXPECT_EQ(rung->at("periods").number(), f.periods) << name;
+        EXPECT_DOUBLE_EQ(rung->at("skin_diameters").number(), f.skin_diameters) << name;
+        EXPECT_DOUBLE_EQ(rung->at("sample_interval").number(), f.sample_interval) << name;
+        EXPECT_EQ(profile_measurement(f).rfind("measured: ", 0), 0u) << profile_measurement(f);
+    }
+}
