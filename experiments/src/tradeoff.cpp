@@ -148,10 +148,6 @@ RunOptions rung_options(const Rung& r, const Case& c, const std::string& out_roo
     return o;
 }
 
-std::string rung_result(const std::string& out_root, const Case& c, const Rung& r) {
-    return result_path(rung_options(r, c, out_root, "cache", 1).out_dir, c.name);
-}
-
 json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string& out_root,
                              const std::string& cache_dir) {
     struct Got {

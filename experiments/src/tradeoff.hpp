@@ -40,7 +40,6 @@ Ladders load_ladders();  // experiments/tradeoff/ladders.json
 // time of the smallest particle at the rung's stiffness.
 RunOptions rung_options(const Rung& r, const Case& c, const std::string& out_root,
                         const std::string& cache_dir, int threads);
-std::string rung_result(const std::string& out_root, const Case& c, const Rung& r);
 
 // Reads every rung's result and compares it with the reference and its base (the JSON of
 // RESULTS_FORMAT.md). Rungs without a current result are listed as "not run".
