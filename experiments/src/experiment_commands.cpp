@@ -178,13 +178,7 @@ void register_experiment_commands(CLI::App& app) {
             if (!result_is_current(result_path(so->out_dir, c.name), c, f)) todo.push_back(&c);
         // Up-front estimate: particles x steps over the profile's horizon (an upper bound).
         auto particles_of = [&](const Case* c) {
-            double n = 0;
-            for (const auto& s : c->mix) {
-                const double r = 0.5 * s.diameter;
-                n += flume::kPaperMass * f.width() / flume::kPaperWidth * f.mass_scale *
-                     s.mass_fraction / (flume::kDensity * 4.0 / 3.0 * M_PI * r * r * r);
-            }
-            return n;
+            return static_cast<double>(particle_count(*c, f));
         };
         double psteps = 0;
         for (const Case* c : todo) psteps += particles_of(c) * f.max_time / f.time_step();
@@ -342,12 +336,7 @@ void register_experiment_commands(CLI::App& app) {
                 const Fidelity f = fidelity_for(o);
                 const std::string path = result_path(o.out_dir, c->name);
                 if (result_is_current(path, *c, f)) continue;
-                double n = 0;
-                for (const auto& sp : c->mix) {
-                    const double rr = 0.5 * sp.diameter;
-                    n += flume::kPaperMass * f.width() / flume::kPaperWidth * sp.mass_fraction /
-                         (flume::kDensity * 4.0 / 3.0 * M_PI * rr * rr * rr);
-                }
+                const double n = static_cast<double>(particle_count(*c, f));
                 const double horizon = f.early_stop ? 2.5 : f.max_time;  // typical flow time
                 queue.push_back(
                     {c, r, o, n * horizon / f.time_step(), packing_path(*c, f, to->cache)});

@@ -88,15 +88,11 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
     sim.add_plane({0, -0.5 * W, 0}, {0, 1, 0}, mf, "side");
     sim.add_plane({0, 0.5 * W, 0}, {0, -1, 0}, mf, "side");
 
-    // Numbers of spheres by mass (Table 2 read as mass fractions).
     const double mass = flume::kPaperMass * W / flume::kPaperWidth * f.mass_scale;
     std::vector<int> species;
-    for (size_t k = 0; k < c.mix.size(); ++k) {
-        const double r = 0.5 * c.mix[k].diameter;
-        const double m1 = flume::kDensity * 4.0 / 3.0 * M_PI * r * r * r;
-        const long n = std::lround(mass * c.mix[k].mass_fraction / m1);
-        species.insert(species.end(), static_cast<size_t>(n), static_cast<int>(k));
-    }
+    const std::vector<long> counts = species_counts(c, f);
+    for (size_t k = 0; k < counts.size(); ++k)
+        species.insert(species.end(), static_cast<size_t>(counts[k]), static_cast<int>(k));
     std::mt19937_64 rng(static_cast<unsigned long>(f.seed));
     std::shuffle(species.begin(), species.end(), rng);
     // A loose, disordered start without overlap: lattice sites 1.2 × the largest diameter apart,
@@ -162,6 +158,23 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
     return p;
 }
 }  // namespace
+
+std::vector<long> species_counts(const Case& c, const Fidelity& f) {
+    const double mass = flume::kPaperMass * f.width() / flume::kPaperWidth * f.mass_scale;
+    std::vector<long> n;
+    for (const auto& s : c.mix) {
+        const double r = 0.5 * s.diameter;
+        n.push_back(
+            std::lround(mass * s.mass_fraction / (flume::kDensity * 4.0 / 3.0 * M_PI * r * r * r)));
+    }
+    return n;
+}
+
+long particle_count(const Case& c, const Fidelity& f) {
+    long n = 0;
+    for (long k : species_counts(c, f)) n += k;
+    return n;
+}
 
 std::string packing_path(const Case& c, const Fidelity& f, const std::string& cache_dir) {
     return (std::filesystem::path(cache_dir) /

@@ -50,6 +50,11 @@ struct Packing {
 
 // Loads the packing from the cache (cache/packing-<size>-<hash>.h5) or makes it and caches it.
 // A cache file whose stored key differs, or that is incomplete, is never used.
+// Spheres per species of the case's packing (Table 2 read as mass fractions, the simulated width's
+// share of the paper's mass): what the packing holds and what sweep and tradeoff estimate with.
+std::vector<long> species_counts(const Case& c, const Fidelity& f);
+long particle_count(const Case& c, const Fidelity& f);
+
 // The cache file the packing of (c, f) is stored in.
 std::string packing_path(const Case& c, const Fidelity& f, const std::string& cache_dir);
 Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
