@@ -257,17 +257,13 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
                 double total = 0, stat = 0, dyn = 0;
                 std::vector<double> by_species(c.mix.size(), 0.0);
                 for (int w : row_walls[row]) total += sim.wall_load(w).force.x;
-                for (size_t i = 0; i < n; ++i)
-                    for (int s = 0; s < engine::kWallSlots; ++s) {
-                        const int w = P.wall_id[i * engine::kWallSlots + static_cast<size_t>(s)];
-                        if (w < 0 || std::find(row_walls[row].begin(), row_walls[row].end(), w) ==
-                                         row_walls[row].end())
-                            continue;
-                        const double fx =
-                            P.wall_force[i * engine::kWallSlots + static_cast<size_t>(s)].x;
-                        (dot(P.vel[i], P.vel[i]) < vstat2 ? stat : dyn) += fx;
-                        by_species[static_cast<size_t>(P.species[i])] += fx;
-                    }
+                sim.for_each_wall_contact([&](size_t i, int w, const Vec3& f) {
+                    if (std::find(row_walls[row].begin(), row_walls[row].end(), w) ==
+                        row_walls[row].end())
+                        return;
+                    (dot(P.vel[i], P.vel[i]) < vstat2 ? stat : dyn) += f.x;
+                    by_species[static_cast<size_t>(P.species[i])] += f.x;
+                });
                 const std::string R = "force/R" + std::to_string(row);
                 S[R + "_total"].push_back(total * width_scale);
                 S[R + "_static"].push_back(stat * width_scale);

@@ -134,6 +134,17 @@ class Simulation {
     Vec3 wrapped(const Vec3& x) const;
     const std::vector<Wall>& walls() const { return walls_; }
     const WallLoad& wall_load(int wall) const { return loads_.at(static_cast<size_t>(wall)); }
+    // Every particle-wall contact of the last force evaluation, in particle-slot order:
+    // fn(particle slot, wall index, force on the wall from that particle). Probes read
+    // per-contact loads (split by particle speed or species, say) through this view.
+    template <class Fn>
+    void for_each_wall_contact(Fn&& fn) const {
+        constexpr auto slots = static_cast<size_t>(kWallSlots);
+        for (size_t i = 0; i < p_.size(); ++i)
+            for (size_t s = 0; s < slots; ++s)
+                if (const int32_t w = p_.wall_id[i * slots + s]; w >= 0)
+                    fn(i, static_cast<int>(w), p_.wall_force[i * slots + s]);
+    }
     const EnergyLedger& ledger() const { return ledger_; }
     const RunStats& stats() const { return stats_; }
     RunStats& stats_mut() { return stats_; }
