@@ -1,10 +1,20 @@
 # experiments/: the paper's case catalog as data, the flume scene builder, probes, results files,
 # the sweep, and the `bafflebench` program that ties every stage together.
+#
+# metrics/ is the layer every later stage reads through (bb_metrics, no engine): the paper's
+# constants, the case catalog, the probe and metric registry and the typed results file.
+file(GLOB BB_METRICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp)
+add_library(bb_metrics ${BB_METRICS_SOURCES})
+target_include_directories(bb_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/metrics)
+target_compile_definitions(bb_metrics PRIVATE BB_SOURCE_DIR="${BB_SOURCE_DIR}")
+target_link_libraries(bb_metrics PUBLIC bb_io bb_reftables Eigen3::Eigen)
+
 file(GLOB BB_EXPERIMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(bb_experiments ${BB_EXPERIMENT_SOURCES})
 target_include_directories(bb_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(bb_experiments PRIVATE BB_SOURCE_DIR="${BB_SOURCE_DIR}")
-target_link_libraries(bb_experiments PUBLIC bb_engine bb_fitting bb_reftables CLI11::CLI11)
+target_link_libraries(bb_experiments PUBLIC bb_metrics bb_engine bb_fitting bb_reftables
+                      CLI11::CLI11)
 
 add_executable(bafflebench main.cpp)
 target_link_libraries(bafflebench PRIVATE bb_experiments bb_engine_cli bb_fitting bb_reports)

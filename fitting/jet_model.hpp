@@ -14,32 +14,34 @@
 #include <cmath>
 #include <optional>
 
+#include "paper.hpp"
+
 namespace bb::jet {
 
-// Coefficients of the empirical Eqs. 19-21; the defaults are the published values.
+// Coefficients of the empirical Eqs. 19-21; the defaults are the published values (paper.hpp).
 struct Coefficients {
-    double psi_e_a = 0.116;   // Eq. 19 intercept
-    double psi_e_b = 0.0281;  // Eq. 19 slope in S_B/delta
-    double psi_m_c = 0.26;    // Eq. 20
-    double psi_m_d = 0.0388;  // Eq. 20, per unit N_Fr
-    double psi_m_k = 0.11;    // Eq. 20, S_B/delta correction ("subjectively given" in the paper)
-    double psi_m_x0 = 4.375;  // Eq. 20, reference S_B/delta (70 mm / 16 mm)
-    double alpha0_p = 9.3;    // Eq. 21 prefactor
-    double alpha0_q = -1.9;   // Eq. 21 exponent
+    double psi_e_a = paper::kPsiEA;     // Eq. 19 intercept
+    double psi_e_b = paper::kPsiEB;     // Eq. 19 slope in S_B/delta
+    double psi_m_c = paper::kPsiMC;     // Eq. 20
+    double psi_m_d = paper::kPsiMD;     // Eq. 20, per unit N_Fr
+    double psi_m_k = paper::kPsiMK;     // Eq. 20, S_B/delta correction ("subjectively given")
+    double psi_m_x0 = paper::kPsiMX0;   // Eq. 20, reference S_B/delta (70 mm / 16 mm)
+    double alpha0_p = paper::kAlpha0P;  // Eq. 21 prefactor
+    double alpha0_q = paper::kAlpha0Q;  // Eq. 21 exponent
 };
 
 // Geometry and earth-pressure constants of Eqs. 9 and 18; defaults are the paper's.
 struct Constants {
-    double kappa_f = 1.0;        // longitudinal stress coefficient of the incoming flow
-    double kappa_o = 2.5;        // same for the outflow through the slits
-    double gamma_r = 0.0;        // run-up correction in Eq. 9
-    double opening_ratio = 0.7;  // B = sum S_B / W_F
-    double slit_m = 0.070;       // S_B, slit width [m]
+    double kappa_f = paper::kKappaF;              // longitudinal stress coefficient, incoming flow
+    double kappa_o = paper::kKappaO;              // same for the outflow through the slits
+    double gamma_r = paper::kGammaR;              // run-up correction in Eq. 9
+    double opening_ratio = paper::kOpeningRatio;  // B = sum S_B / W_F
+    double slit_m = paper::kSlit;                 // S_B, slit width [m]
 };
 
-// Fixed facts of the set-up used to normalise forces (DESIGN.md section 1).
-inline constexpr double kRhoS = 2650.0;     // particle density [kg/m^3]
-inline constexpr double kFlumeWidth = 0.3;  // W_F, period width the row force acts on [m]
+// Fixed facts of the set-up used to normalise forces ("Numerical model based on the DEM").
+inline constexpr double kRhoS = paper::kParticleDensity;   // particle density [kg/m^3]
+inline constexpr double kFlumeWidth = paper::kFlumeWidth;  // W_F, width the row force acts on [m]
 
 // --- empirical forms, templated for Ceres (T = double or ceres::Jet) ---
 // ab = {a, b}

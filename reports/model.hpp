@@ -8,15 +8,16 @@
 
 #include "io/json.hpp"
 #include "jet_model.hpp"
+#include "paper.hpp"
 
 namespace bb::report {
 
 // Psi_e = e0 + e1 S_B/delta (Eq. 19); Psi_m = (m0 + m1 N_Fr)[1 + m2 (S_B/delta - 4.375)] (Eq. 20);
 // alpha_0 = a0 N_Fr^a1 (Eq. 21). Defaults: the published values.
 struct JetCoefficients {
-    double e0 = 0.116, e1 = 0.0281;
-    double m0 = 0.26, m1 = 0.0388, m2 = 0.11;
-    double a0 = 9.3, a1 = -1.9;
+    double e0 = paper::kPsiEA, e1 = paper::kPsiEB;
+    double m0 = paper::kPsiMC, m1 = paper::kPsiMD, m2 = paper::kPsiMK;
+    double a0 = paper::kAlpha0P, a1 = paper::kAlpha0Q;
 };
 
 // S_B (m), from the model's constants (kappa_f, kappa_o, gamma_r and B are used as defaulted

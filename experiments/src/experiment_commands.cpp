@@ -361,7 +361,7 @@ void register_experiment_commands(CLI::App& app) {
                     const Fidelity f = fidelity_for(o);
                     const bool cur = result_is_current(result_path(o.out_dir, c->name), *c, f);
                     std::printf("  %-12s %-11s E %8.3g Pa  dt %9.3g s  %d period(s)  %-9s %s\n",
-                                r->name.c_str(), r->ladder.c_str(), 50e9 * f.young_factor(),
+                                r->name.c_str(), r->ladder.c_str(), f.particle_young(),
                                 f.time_step(), f.periods, cur ? "current" : "to run",
                                 r->label.c_str());
                 }

@@ -5,12 +5,15 @@
 
 #include "catalog.hpp"
 #include "io/error.hpp"
+#include "paper.hpp"
 
 namespace bb::exp {
 
 double Fidelity::young_factor() const {
-    return young_override > 0 ? young_override / 50e9 : young_scale;
+    return young_override > 0 ? young_override / paper::kParticleYoung : young_scale;
 }
+
+double Fidelity::particle_young() const { return paper::kParticleYoung * young_factor(); }
 
 double Fidelity::nominal_time_step() const { return dt / std::sqrt(young_factor()); }
 

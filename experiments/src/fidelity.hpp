@@ -26,8 +26,9 @@ struct Fidelity {
     bool force_dt = false;
     bool early_stop = true;  // the stated end criterion (off: run to max_time)
 
-    double young_factor() const;  // effective multiplier on Table 1's moduli
-    double time_step() const;     // effective Δt
+    double young_factor() const;    // effective multiplier on Table 1's moduli
+    double particle_young() const;  // Table 1's particle modulus times young_factor() (Pa)
+    double time_step() const;       // effective Δt
     // Δt at this stiffness without the user's Δt override: the settled packing is always prepared
     // with it, so a Δt study changes the run and shares the packing.
     double nominal_time_step() const;

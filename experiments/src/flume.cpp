@@ -20,14 +20,15 @@ engine::MaterialTable table1_materials(double yf, double floor, int& particle, i
                                        int& barrier) {
     auto E = [&](double e) { return yf < 1 ? std::max(e * yf, floor) : e * yf; };
     engine::MaterialTable mt;
-    particle = mt.add({"particle", 2650, E(50e9), 0.12});
-    flume_m = mt.add({"flume", 2800, E(71e9), 0.2});
-    barrier = mt.add({"barrier", 900, E(1e9), 0.2});
+    using namespace paper;
+    particle = mt.add({"particle", kParticleDensity, E(kParticleYoung), kParticlePoisson});
+    flume_m = mt.add({"flume", kFlumeDensity, E(kFlumeYoung), kWallPoisson});
+    barrier = mt.add({"barrier", kBarrierDensity, E(kBarrierYoung), kWallPoisson});
     // Table 1: e_c = 0.5 for every pair (the paper gives one value); μ_s 0.7 and μ_r 0.06
     // between particles; flume/barrier friction 0.364 and rolling friction 0.01.
-    mt.set_pair(particle, particle, {0.5, 0.7, 0.06});
-    mt.set_pair(particle, flume_m, {0.5, 0.364, 0.01});
-    mt.set_pair(particle, barrier, {0.5, 0.364, 0.01});
+    mt.set_pair(particle, particle, {kRestitution, kParticleFriction, kParticleRolling});
+    mt.set_pair(particle, flume_m, {kRestitution, kWallFriction, kWallRolling});
+    mt.set_pair(particle, barrier, {kRestitution, kWallFriction, kWallRolling});
     return mt;
 }
 
@@ -75,7 +76,7 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
     engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
     engine::SimulationConfig cfg;
     cfg.dt = f.nominal_time_step();
-    cfg.gravity = {0, 0, -9.81};
+    cfg.gravity = {0, 0, -paper::kGravity};
     cfg.skin = f.skin_diameters * c.min_diameter();
     cfg.threads = threads;
     cfg.force_dt = f.force_dt;

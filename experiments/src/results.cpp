@@ -37,7 +37,7 @@ void summarise(const Case& c, const Fidelity& f, RunRecord& r) {
     auto& S = r.series;
     auto& M = r.summary;
     const double cos_t = std::cos(c.slope_deg * M_PI / 180);
-    const double g = 9.81;
+    const double g = paper::kGravity;
     const auto& t = S["t"];
     const long ku = argmax(S["m1/u_f"]), kh = argmax(S["m1/h_f"]), kp = argmax(S["m1/phi_f"]);
     M["u_f_max"] = at(S["m1/u_f"], ku);

@@ -26,7 +26,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Bump when the scene or a probe definition changes: results then read as stale.
 constexpr int kProbeVersion = 2;
 // M1 averages need at least this many particles per baffle period (saltating front particles alone
-// can set a spurious u_f maximum, DESIGN.md §1).
+// can set a spurious u_f maximum: experiments/README.md, "Probes").
 constexpr int kM1MinPerPeriod = 10;
 // Run-up: the 99th percentile of particle tops in the 3δ zone upstream of a row's face, if the
 // zone holds at least this many particles per period (robust to single saltating particles).
@@ -142,7 +142,7 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     engine::SimulationConfig cfg;
     cfg.dt = f.time_step();
     const double th = c.slope_deg * M_PI / 180;
-    const double g = 9.81;
+    const double g = paper::kGravity;
     cfg.gravity = {g * std::sin(th), 0, -g * std::cos(th)};
     cfg.skin = f.run_skin_diameters() * c.min_diameter();
     const double W = f.width();
@@ -370,7 +370,7 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     rec.attrs_num["E_0"] = e0;
     rec.attrs_num["dt"] = cfg.dt;
     rec.attrs_num["dt_over_rayleigh"] = dt_tr;
-    rec.attrs_num["young_modulus"] = 50e9 * f.young_factor();
+    rec.attrs_num["young_modulus"] = f.particle_young();
     rec.attrs_num["periodic_width"] = W;
     rec.attrs_num["width_scale"] = width_scale;
     rec.attrs_num["sample_interval"] = cfg.dt * static_cast<double>(every);

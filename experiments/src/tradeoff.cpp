@@ -164,7 +164,7 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
         Got g;
         const RunOptions o = rung_options(r, c, out_root, cache_dir, 1);
         const Fidelity f = fidelity_for(o);
-        g.settings = json::Object{{"young_modulus", 50e9 * f.young_factor()},
+        g.settings = json::Object{{"young_modulus", f.particle_young()},
                                   {"young_floor", f.young_floor},
                                   {"dt", f.time_step()},
                                   {"periods", f.periods},
