@@ -19,6 +19,8 @@
 #include "io/error.hpp"
 #include "io/h5.hpp"
 #include "process.hpp"
+#include "reference_tables.hpp"
+#include "registry.hpp"
 #include "run.hpp"
 #include "slurm.hpp"
 #include "tradeoff.hpp"
@@ -98,6 +100,21 @@ void register_experiment_commands(CLI::App& app) {
                         c.variant.c_str(), mix.c_str(), feeds.c_str());
         }
         std::printf("%zu cases\n", all_cases().size());
+    });
+
+    // metrics
+    auto* mcmd = app.add_subcommand(
+        "metrics",
+        "List every probe and metric: its definition, unit, the series it reads and the table "
+        "cells / claims it feeds (the registry of experiments/metrics/).");
+    auto metrics_json = std::make_shared<bool>(false);
+    mcmd->add_flag("--json", *metrics_json, "print JSON");
+    mcmd->callback([metrics_json]() {
+        const std::string ref_dir = ref::reference_dir();
+        if (*metrics_json)
+            std::cout << json::dump(metrics::registry_json(ref_dir)) << "\n";
+        else
+            std::cout << metrics::registry_text(ref_dir);
     });
 
     // run

@@ -1,33 +1,14 @@
 #pragma once
-// The paper's flume ("Numerical model based on the DEM", Fig. 1; experiments/README.md), in model
-// coordinates: base z = 0, x downslope, y across. Block from x = 0 (back wall) to the gate at
-// x = 0.4 m; R1's upstream face 1.9 m downstream of the gate; R2 L_B = 0.21 m behind R1; distal
-// end (outlet) at x = 4.0 m; energy datum at the distal end (x = 4, z = 0), as the paper's Eq. 3.
+// The flume scene's materials, baffle layout and settled packing (geometry: flume_geometry.hpp).
 #include <string>
 #include <vector>
 
 #include "bb/engine/simulation.hpp"
 #include "catalog.hpp"
 #include "fidelity.hpp"
-#include "paper.hpp"
+#include "flume_geometry.hpp"
 
 namespace bb::exp {
-
-namespace flume {
-inline constexpr double kGateX = paper::kBlockLength;
-inline constexpr double kR1X = kGateX + paper::kGateToR1;  // upstream face of R1
-inline constexpr double kRowSpacing = paper::kRowSpacing;  // L_B, face to face
-inline constexpr double kR2X = kR1X + kRowSpacing;
-inline constexpr double kBaffleSize = paper::kBaffleSize;  // 30 x 30 mm blocks
-inline constexpr double kSlit = paper::kSlit;              // S_B
-inline constexpr double kPeriod = kSlit + kBaffleSize;
-inline constexpr double kBaffleHeight = 1.0;  // never overtopped (run-up < 0.55 m)
-inline constexpr double kEndX = paper::kFlumeLength;
-inline constexpr double kPaperWidth = paper::kFlumeWidth;    // W_F
-inline constexpr double kPaperMass = paper::kReleaseMass;    // kg for W_F
-inline constexpr double kDensity = paper::kParticleDensity;  // ρ_s
-inline constexpr double kStaticSpeed = 0.1;  // m/s: a baffle-contact particle slower is "static"
-}  // namespace flume
 
 // Table 1 materials, every Young's modulus multiplied by `young_factor` (< 1 softens) but not
 // below `floor` when softened: uniform scaling would make the 1 GPa barrier 50x softer than

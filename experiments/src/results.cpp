@@ -13,114 +13,17 @@
 #include "hash.hpp"
 #include "io/error.hpp"
 #include "io/h5.hpp"
+#include "registry.hpp"
 #include "run.hpp"
-#include "smoothing.hpp"
 
 namespace bb::exp {
 
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kSmoothPoints = 5;  // the paper's "5 pts FFT smooth"
-
-// Index of the maximum, ignoring NaN; -1 if none.
-long argmax(const std::vector<double>& v) {
-    long k = -1;
-    for (size_t i = 0; i < v.size(); ++i)
-        if (std::isfinite(v[i]) && (k < 0 || v[i] > v[static_cast<size_t>(k)]))
-            k = static_cast<long>(i);
-    return k;
-}
-double at(const std::vector<double>& v, long k) { return k < 0 ? kNaN : v[static_cast<size_t>(k)]; }
-}  // namespace
-
 void summarise(const Case& c, const Fidelity& f, RunRecord& r) {
-    auto& S = r.series;
-    auto& M = r.summary;
-    const double cos_t = std::cos(c.slope_deg * M_PI / 180);
-    const double g = paper::kGravity;
-    const auto& t = S["t"];
-    const long ku = argmax(S["m1/u_f"]), kh = argmax(S["m1/h_f"]), kp = argmax(S["m1/phi_f"]);
-    M["u_f_max"] = at(S["m1/u_f"], ku);
-    M["h_f_max"] = at(S["m1/h_f"], kh);
-    M["phi_f_max"] = at(S["m1/phi_f"], kp);
-    M["phi_f_at_max"] = at(S["m1/phi_f"], kh);
-    M["N_Fr"] = M["u_f_max"] / std::sqrt(g * M["h_f_max"] * cos_t);
-    // Frontal depth when the front reaches M1 (R1's position).
-    long kf = -1;
-    const auto& xf = S["m1/x_front"];
-    for (size_t i = 0; i < xf.size(); ++i)
-        if (xf[i] >= flume::kR1X - 4 * c.mean_diameter()) {
-            kf = static_cast<long>(i);
-            break;
-        }
-    M["h_f_fro"] = at(S["m1/h_front"], kf);
-    M["t_front_at_M1"] = at(t, kf);
-    M["N_Fr_prime"] = M["u_f_max"] / std::sqrt(g * M["h_f_fro"] * cos_t);
-
-    for (const char* k :
-         {"F_R1_peak", "F_R2_peak", "F_R1_peak_raw", "F_R2_peak_raw", "runup_R1_max",
-          "runup_R2_max", "static_share_R1_at_peak", "share_d16_R1_at_peak", "psi_e", "psi_m",
-          "t_runup_start", "t_runup_peak", "t_F_R1_peak"})
-        M[k] = kNaN;
-    if (c.baffles()) {
-        for (int row = 1; row <= 2; ++row) {
-            const std::string R = row == 1 ? "R1" : "R2";
-            auto& raw = S["force/" + R + "_total"];
-            S["force/" + R + "_smoothed"] = fft_smooth(raw, kSmoothPoints);
-            const long ks = argmax(S["force/" + R + "_smoothed"]);
-            M["F_" + R + "_peak"] = at(S["force/" + R + "_smoothed"], ks);
-            M["F_" + R + "_peak_raw"] = at(raw, argmax(raw));
-            M["runup_" + R + "_max"] = at(S["runup/" + R], argmax(S["runup/" + R]));
-            if (row == 1) {
-                M["t_F_R1_peak"] = at(t, ks);
-                const double tot = at(raw, ks);
-                M["static_share_R1_at_peak"] = tot > 0 ? at(S["force/R1_static"], ks) / tot : kNaN;
-                if (c.family == "bi" && S.count("force/R1_d16"))
-                    M["share_d16_R1_at_peak"] = tot > 0 ? at(S["force/R1_d16"], ks) / tot : kNaN;
-            }
-        }
-        // Run-up timing (Fig. 9): start when the R1 run-up first exceeds 2δ, peak at its maximum.
-        const auto& ru = S["runup/R1"];
-        const long kr = argmax(ru);
-        M["t_runup_peak"] = at(t, kr);
-        for (size_t i = 0; i < ru.size(); ++i)
-            if (ru[i] > 2 * c.mean_diameter()) {
-                M["t_runup_start"] = t[i];
-                break;
-            }
-        // Slit discharge ratios over the jet phase (front at R1 until the run-up peak): time-mean
-        // flux through the slab past R1's slits over the time-mean flux through M1 (Eqs. 8, 13).
-        if (std::isfinite(M["t_front_at_M1"]) && kr > 0) {
-            double mi = 0, mo = 0, ei = 0, eo = 0, nwin = 0;
-            for (size_t i = 0; i < t.size(); ++i)
-                if (t[i] >= M["t_front_at_M1"] && t[i] <= M["t_runup_peak"]) {
-                    nwin += 1;
-                    mi += S["flux/momentum_in"][i];
-                    mo += S["flux/momentum_out"][i];
-                    ei += S["flux/energy_in"][i];
-                    eo += S["flux/energy_out"][i];
-                }
-            M["psi_m"] = mi > 0 ? mo / mi : kNaN;
-            M["psi_e"] = ei > 0 ? eo / ei : kNaN;
-            // Time means over the window (per unit width): the fit divides them by the free
-            // twin's incoming ρ_f u_f² h_f and ½ ρ_f u_f³ h_f (Eqs. 8, 13).
-            M["flux_momentum_out_mean"] = nwin > 0 ? mo / nwin : kNaN;
-            M["flux_energy_out_mean"] = nwin > 0 ? eo / nwin : kNaN;
-        }
-    }
-    // Energy fractions (Fig. 2, 3).
-    for (const char* k : {"E_k_max_frac", "E_d_pp_final_frac", "E_d_pf_final_frac",
-                          "E_d_pb_final_frac", "E_r_final_frac"})
-        M[k] = kNaN;
-    if (S.count("energy/E_k") && r.attrs_num.count("E_0")) {
-        const double e0 = r.attrs_num["E_0"];
-        auto last = [&](const char* k) { return S[k].empty() ? kNaN : S[k].back() / e0; };
-        M["E_k_max_frac"] = at(S["energy/E_k"], argmax(S["energy/E_k"])) / e0;
-        M["E_d_pp_final_frac"] = last("energy/E_d_pp");
-        M["E_d_pf_final_frac"] = last("energy/E_d_pf");
-        M["E_d_pb_final_frac"] = last("energy/E_d_pb");
-        M["E_r_final_frac"] = last("energy/E_r");
-    }
+    // The registry derives the smoothed row forces from the probes and reduces every metric
+    // that applies to the case (experiments/metrics/registry_defs.cpp).
+    for (auto& [k, v] : metrics::derived_series(c, r.series)) r.series[k] = std::move(v);
+    const metrics::MemoryCase view(c, r.series, r.attrs_num);
+    r.summary = metrics::summarise(view);
     (void)f;
 }
 
@@ -143,7 +46,7 @@ void write_results(const std::string& path, const Case& c, const Fidelity& f, co
     file.attr("format_version", 1LL);
     file.attr("case", c.name);
     file.attr("family", c.family);
-    file.attr("diameter_mm", c.family == "mono" ? c.diameter_mm : kNaN);
+    file.attr("diameter_mm", c.family == "mono" ? c.diameter_mm : metrics::kNaN);
     file.attr("psd", c.psd);
     file.attr("slope_deg", c.slope_deg);
     file.attr("variant", c.variant);

@@ -183,8 +183,8 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
 
     // --- Probes.
     const double delta = c.mean_diameter();  // δ: mass-weighted mean diameter for mixtures
-    const double m1_lo = flume::kR1X - 4 * delta, m1_hi = flume::kR1X;
-    const double slit_lo = flume::kR1X + flume::kBaffleSize, slit_hi = slit_lo + 4 * delta;
+    const flume::Slab m1 = flume::m1_slab(delta), slit = flume::slit_slab(delta);
+    const double m1_lo = m1.lo, m1_hi = m1.hi, slit_lo = slit.lo, slit_hi = slit.hi;
     const int m1_min = kM1MinPerPeriod * f.periods;
     RunRecord rec;
     auto& S = rec.series;

@@ -318,11 +318,10 @@ std::string tradeoff_table(const json::Value& t) {
                   t.at("reference_note").string().c_str());
     out += b;
     const std::vector<std::pair<std::string, std::string>> cols = {
-        {"F_R1_peak", "F_R1"},        {"F_R2_peak", "F_R2"},
-        {"runup_R1_max", "h_r1"},     {"u_f_max", "u_f"},
-        {"h_f_max", "h_f"},           {"N_Fr", "N_Fr"},
-        {"E_d_pp_final_frac", "Epp"}, {"E_d_pf_final_frac", "Epf"},
-        {"psi_e", "Psi_e"},           {"psi_m", "Psi_m"}};
+        {"F_R1_peak", "F_R1"},        {"F_R2_peak", "F_R2"},        {"runup_R1_max", "h_r1"},
+        {"u_f_max", "u_f"},           {"h_f_max", "h_f"},           {"N_Fr", "N_Fr"},
+        {"E_d_pp_final_frac", "Epp"}, {"E_d_pf_final_frac", "Epf"}, {"psi_e_own_m1", "Psi_e"},
+        {"psi_m_own_m1", "Psi_m"}};
     std::snprintf(b, sizeof b, "%-12s %-11s %8s %7s %2s %8s %9s %7s", "rung", "ladder", "E (Pa)",
                   "dt/T_R", "W", "wall (s)", "p-steps", "speedup");
     out += b;

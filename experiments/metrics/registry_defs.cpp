@@ -1,0 +1,578 @@
+// The definitions: every probe a run samples and every metric reduced from them, each once.
+// Equations and sections cited are the paper's (Zhang & Huang).
+#include <cmath>
+
+#include "flume_geometry.hpp"
+#include "paper.hpp"
+#include "registry.hpp"
+#include "smoothing.hpp"
+
+namespace bb::metrics {
+
+namespace {
+
+// ---- probes --------------------------------------------------------------------------------
+
+std::vector<Probe> flow_probes() {
+    const std::string m1 = "M1: x in [x_R1 - 4 delta, x_R1), the whole depth and width";
+    const std::string slit = "the slab x in [x_R1 + 30 mm, x_R1 + 30 mm + 4 delta) just past R1";
+    return {
+        {"t", "s", "-", "time since the gate opened (t = 0 at gate activation)", Scope::all},
+        {"n_particles", "-", "domain", "spheres in the domain (outlet deletions leave it)",
+         Scope::all},
+        {"m1/n_particles", "-", m1, "N_p, spheres in M1", Scope::all},
+        {"m1/mass", "kg", m1, "mass in M1, per the paper's 0.3 m width", Scope::all},
+        {"m1/h_f", "m", m1,
+         "flow depth h_f = (2/N_p) sum z_i (\"Free-flow properties\"); NaN where M1 holds fewer "
+         "than 10 spheres per 0.1 m period (saltating front particles alone)",
+         Scope::all},
+        {"m1/u_f", "m/s", m1, "flow velocity u_f = mean of the spheres' x velocities; NaN as h_f",
+         Scope::all},
+        {"m1/phi_f", "-", m1,
+         "volume fraction phi_f = sum m_i / (rho_s h_f W Delta_l), W the simulated width; NaN as "
+         "h_f",
+         Scope::all},
+        {"m1/x_front", "m", "the flume (x < 4 m)", "x of the front-most sphere", Scope::all},
+        {"m1/h_front", "m", "the front-most 5 % of the mass on the flume",
+         "frontal depth 2 mean(z) of the front-most 5 % of the flow (Ng et al. 2019; Table 4)",
+         Scope::all},
+        {"flux/momentum_in", "N/m", m1,
+         "momentum flux per unit width sum m u |u| / (Delta_l W) through M1", Scope::all},
+        {"flux/energy_in", "W/m", m1,
+         "kinetic-energy flux per unit width sum (m |v|^2 / 2) u / (Delta_l W) through M1",
+         Scope::all},
+        {"flux/momentum_out", "N/m", slit, "momentum flux per unit width through R1's slits",
+         Scope::baffle},
+        {"flux/energy_out", "W/m", slit, "kinetic-energy flux per unit width through R1's slits",
+         Scope::baffle},
+    };
+}
+
+std::vector<Probe> row_probes() {
+    std::vector<Probe> out;
+    for (const std::string R : {"R1", "R2"}) {
+        const std::string row = "the " + R + " baffles (x component, normal to their faces)";
+        out.push_back({"force/" + R + "_total", "N", row,
+                       "total force on the row at the sample instant, per the paper's 0.3 m width",
+                       Scope::baffle});
+        out.push_back({"force/" + R + "_static", "N", row,
+                       "share of the total from contacts of spheres slower than 0.1 m/s (the "
+                       "dead zone, \"Impact force of monodisperse granular flows\", Fig. 6)",
+                       Scope::baffle});
+        out.push_back({"force/" + R + "_dynamic", "N", row,
+                       "share from contacts of spheres at or above 0.1 m/s (moving particles)",
+                       Scope::baffle});
+        out.push_back(
+            {"force/" + R + "_d8", "N", row, "share from the 8 mm spheres (Fig. 8)", Scope::bi});
+        out.push_back(
+            {"force/" + R + "_d16", "N", row, "share from the 16 mm spheres (Fig. 8)", Scope::bi});
+        out.push_back({"force/" + R + "_smoothed", "N", row,
+                       "force/" + R + "_total after the 5-point FFT smooth (Fig. 4 caption)",
+                       Scope::baffle});
+        out.push_back({"runup/" + R, "m", "x in [x_face - 3 delta, x_face) upstream of " + R,
+                       "run-up height: 99th percentile of the sphere tops z + r, 0 while the slab "
+                       "holds fewer than 10 spheres per period",
+                       Scope::baffle});
+    }
+    return out;
+}
+
+std::vector<Probe> energy_probes() {
+    const std::string all = "every sphere in the domain; datum at the distal end (Eq. 3)";
+    return {
+        {"energy/E_k", "J", all, "kinetic energy, translation and rotation (Eq. 2)", Scope::ledger},
+        {"energy/E_p", "J", all, "potential energy (Eq. 3)", Scope::ledger},
+        {"energy/E_d_pp", "J", "particle-particle contacts",
+         "energy dissipated (Eq. 1: damping, friction, rolling)", Scope::ledger},
+        {"energy/E_d_pf", "J", "particle-flume contacts", "energy dissipated (Eq. 1)",
+         Scope::ledger},
+        {"energy/E_d_pb", "J", "particle-baffle contacts", "energy dissipated (Eq. 1)",
+         Scope::ledger},
+        {"energy/E_r", "J", "the outlet at x = 4 m",
+         "kinetic + potential energy carried out by deleted spheres", Scope::ledger},
+        {"energy/E_s", "J", "every contact", "elastic energy stored in the contacts",
+         Scope::ledger},
+    };
+}
+
+// ---- metric definitions ------------------------------------------------------------------------
+
+struct Def {
+    Metric m;
+    Def(const char* name, const char* unit, const char* reduction, const char* doc) {
+        m.name = name;
+        m.unit = unit;
+        m.reduction = reduction;
+        m.doc = doc;
+    }
+    Def& scope(Scope s) { return m.scope = s, *this; }
+    Def& home(Home h) { return m.home = h, *this; }
+    Def& reads(std::vector<std::string> r) { return m.reads = std::move(r), *this; }
+    Def& cell(const char* source, const char* quantity, const char* row = "") {
+        return m.cells.push_back({source, quantity, row}), *this;
+    }
+    Def& alias(std::vector<std::string> a) { return m.aliases = std::move(a), *this; }
+    Def& of(double (*fn)(const CaseView&)) { return m.of_case = fn, *this; }
+    Def& of(double (*fn)(const PairView&)) { return m.of_pair = fn, *this; }
+};
+
+bool positive(double v) { return std::isfinite(v) && v > 0; }
+double ratio(double a, double b) { return std::isfinite(a) && b != 0 ? a / b : kNaN; }
+double cos_slope(const CaseView& v) { return std::cos(v.spec().slope_deg * M_PI / 180); }
+double froude(double u, double h, const CaseView& v) {
+    return u / std::sqrt(paper::kGravity * h * cos_slope(v));
+}
+
+// Index of the first sample at which the flow front has reached M1's upstream end, -1 if never.
+long front_at_m1(const CaseView& v) {
+    const auto& x = v.s("m1/x_front");
+    const double entry = exp::flume::m1_slab(v.spec().mean_diameter()).lo;
+    for (size_t i = 0; i < x.size(); ++i)
+        if (x[i] >= entry) return static_cast<long>(i);
+    return -1;
+}
+
+std::vector<Metric> m1_metrics() {
+    std::vector<Def> d;
+    d.emplace_back("u_f_max", "m/s", "maximum", "largest M1 flow velocity over time (Table 3)")
+        .home(Home::free)
+        .reads({"series:m1/u_f"})
+        .cell("Table 3", "u_f_max")
+        .cell("Table 4", "u_f_max")
+        .cell("Table 5", "u_f_max")
+        .of([](const CaseView& v) { return max_finite(v.s("m1/u_f")); });
+    d.emplace_back("h_f_max", "m", "maximum", "largest M1 flow depth over time (Table 3)")
+        .home(Home::free)
+        .reads({"series:m1/h_f"})
+        .cell("Table 3", "h_f_max")
+        .cell("Table 5", "h_f_max")
+        .of([](const CaseView& v) { return max_finite(v.s("m1/h_f")); });
+    d.emplace_back("phi_f_max", "-", "maximum",
+                   "largest M1 volume fraction over time: the phi_f of rho_f = phi_f rho_s in "
+                   "alpha_dyn, Psi_e and Psi_m (Fig. 13 caption: \"maximum flow density\")")
+        .home(Home::free)
+        .reads({"series:m1/phi_f"})
+        .of([](const CaseView& v) { return max_finite(v.s("m1/phi_f")); });
+    d.emplace_back("phi_f_at_max", "-", "value at",
+                   "M1 volume fraction at the time of the largest depth (for information)")
+        .home(Home::free)
+        .reads({"series:m1/phi_f", "series:m1/h_f"})
+        .of([](const CaseView& v) { return at(v.s("m1/phi_f"), argmax(v.s("m1/h_f"))); });
+    d.emplace_back("N_Fr", "-", "ratio",
+                   "Froude number u_f_max / sqrt(g h_f_max cos theta) (\"Free-flow properties\")")
+        .home(Home::free)
+        .reads({"u_f_max", "h_f_max"})
+        .cell("Table 3", "N_Fr")
+        .cell("Table 5", "N_Fr")
+        .of([](const CaseView& v) { return froude(v.metric("u_f_max"), v.metric("h_f_max"), v); });
+    d.emplace_back("t_front_at_M1", "s", "first crossing",
+                   "first time the front-most sphere is inside M1 (x >= x_R1 - 4 delta)")
+        .home(Home::free)
+        .reads({"series:m1/x_front", "series:t"})
+        .of([](const CaseView& v) { return at(v.s("t"), front_at_m1(v)); });
+    d.emplace_back("h_f_fro", "m", "value at",
+                   "frontal depth of the front-most 5 % of the flow when the front reaches M1 "
+                   "(Ng et al. 2019; Table 4)")
+        .home(Home::free)
+        .reads({"series:m1/h_front", "series:m1/x_front"})
+        .cell("Table 4", "h_f_fro")
+        .of([](const CaseView& v) { return at(v.s("m1/h_front"), front_at_m1(v)); });
+    d.emplace_back("N_Fr_prime", "-", "ratio", "u_f_max / sqrt(g h_f_fro cos theta) (Table 4)")
+        .home(Home::free)
+        .reads({"u_f_max", "h_f_fro"})
+        .cell("Table 4", "N_Fr_prime")
+        .of([](const CaseView& v) { return froude(v.metric("u_f_max"), v.metric("h_f_fro"), v); });
+    d.emplace_back("N_Fr_prime_over_N_Fr", "-", "ratio", "N_Fr_prime / N_Fr")
+        .home(Home::free)
+        .reads({"N_Fr_prime", "N_Fr"})
+        .of([](const CaseView& v) { return ratio(v.metric("N_Fr_prime"), v.metric("N_Fr")); });
+    std::vector<Metric> out;
+    for (auto& x : d) out.push_back(std::move(x.m));
+    return out;
+}
+
+// ---- row forces and run-up -------------------------------------------------------------------
+
+template <int Row>
+std::string rs(const char* what) {
+    return std::string("force/R") + char('0' + Row) + what;
+}
+
+template <int Row>
+double smoothed_peak(const CaseView& v) {
+    return max_finite(v.s(rs<Row>("_smoothed")));
+}
+template <int Row>
+double raw_peak(const CaseView& v) {
+    return max_finite(v.s(rs<Row>("_total")));
+}
+template <int Row>
+double runup_max(const CaseView& v) {
+    return max_finite(v.s(std::string("runup/R") + char('0' + Row)));
+}
+template <int Row>
+double impulse(const CaseView& v) {
+    return trapezoid(v.s("t"), v.s(rs<Row>("_total")));
+}
+// A part of the raw row force over the total at the sample of the smoothed peak.
+template <int Row>
+double share_at_peak(const CaseView& v, const char* part) {
+    const long k = argmax(v.s(rs<Row>("_smoothed")));
+    const double tot = at(v.s(rs<Row>("_total")), k);
+    return tot > 0 ? at(v.s(rs<Row>(part)), k) / tot : kNaN;
+}
+
+template <int Row>
+void add_row(std::vector<Def>& d) {
+    const bool r1 = Row == 1;
+    d.emplace_back(r1 ? "F_R1_peak" : "F_R2_peak", "N", "maximum",
+                   "peak of the 5-point FFT smoothed row force (Table 6, Table 8, Fig. 5)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:" + rs<Row>("_smoothed")})
+        .cell("Table 6", "F_peak", r1 ? "R1" : "R2")
+        .cell("Table 8", "F_peak", r1 ? "R1" : "R2")
+        .of(smoothed_peak<Row>);
+    d.emplace_back(r1 ? "F_R1_peak_raw" : "F_R2_peak_raw", "N", "maximum",
+                   "peak of the raw sampled row force (no smoothing)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:" + rs<Row>("_total")})
+        .of(raw_peak<Row>);
+    d.emplace_back(r1 ? "runup_R1_max" : "runup_R2_max", "m", "maximum",
+                   "peak run-up height at the row (Table 7, Table 8)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({std::string("series:runup/R") + char('0' + Row)})
+        .cell("Table 7", "h_r_peak", r1 ? "R1" : "R2")
+        .of(runup_max<Row>);
+    if (r1) d.back().cell("Table 8", "h_r_peak", "R1");  // Table 8 prints one run-up, read as R1
+    d.emplace_back(r1 ? "impulse_R1" : "impulse_R2", "N s", "impulse",
+                   "time integral of the raw row force (trapezoidal rule; Fig. 4, Fig. 7 insets)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:" + rs<Row>("_total"), "series:t"})
+        .alias({r1 ? "ts_impulse_R1" : "ts_impulse_R2"})
+        .of(impulse<Row>);
+    d.emplace_back(r1 ? "share_d16_R1_at_peak" : "share_d16_R2_at_peak", "-", "value at",
+                   "16 mm spheres' share of the raw row force at the smoothed peak (Fig. 8)")
+        .scope(Scope::bi)
+        .home(Home::baffle)
+        .reads({"series:" + rs<Row>("_d16"), "series:" + rs<Row>("_total"),
+                "series:" + rs<Row>("_smoothed")})
+        .alias(r1 ? std::vector<std::string>{"force_species16_share_R1_at_peak",
+                                             "ts_share_d16_R1_at_peak"}
+                  : std::vector<std::string>{"force_species16_share_R2_at_peak",
+                                             "ts_share_d16_R2_at_peak"})
+        .of([](const CaseView& v) { return share_at_peak<Row>(v, "_d16"); });
+}
+
+double psi_window(const CaseView& v, const char* in, const char* out, bool mean);
+
+std::vector<Metric> force_metrics() {
+    std::vector<Def> d;
+    add_row<1>(d);
+    add_row<2>(d);
+    d.emplace_back("t_F_R1_peak", "s", "time of", "time of the smoothed R1 peak")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:force/R1_smoothed", "series:t"})
+        .of([](const CaseView& v) { return at(v.s("t"), argmax(v.s("force/R1_smoothed"))); });
+    d.emplace_back("static_share_R1_at_peak", "-", "value at",
+                   "F_n^s / F_n on R1 at the sample of the smoothed peak (Fig. 6)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:force/R1_static", "series:force/R1_total", "series:force/R1_smoothed"})
+        .of([](const CaseView& v) { return share_at_peak<1>(v, "_static"); });
+    d.emplace_back("dynamic_share_R1_at_peak", "-", "ratio", "1 - static_share_R1_at_peak")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"static_share_R1_at_peak"})
+        .of([](const CaseView& v) { return 1.0 - v.metric("static_share_R1_at_peak"); });
+    d.emplace_back("share_d8_R1_at_peak", "-", "ratio", "1 - share_d16_R1_at_peak (Fig. 8)")
+        .scope(Scope::bi)
+        .home(Home::baffle)
+        .reads({"share_d16_R1_at_peak"})
+        .alias({"force_species8_share_R1_at_peak"})
+        .of([](const CaseView& v) { return 1.0 - v.metric("share_d16_R1_at_peak"); });
+    d.emplace_back("impulse_R1_dynamic", "N s", "impulse",
+                   "time integral of the dynamic part of the raw R1 force")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:force/R1_dynamic", "series:t"})
+        .alias({"ts_impulse_R1_dynamic"})
+        .of([](const CaseView& v) { return trapezoid(v.s("t"), v.s("force/R1_dynamic")); });
+    d.emplace_back("dynamic_share_R1_impulse", "-", "ratio",
+                   "impulse_R1_dynamic / impulse_R1 (Fig. 6: \"the dynamic force is dominant\")")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"impulse_R1_dynamic", "impulse_R1"})
+        .of([](const CaseView& v) {
+            return ratio(v.metric("impulse_R1_dynamic"), v.metric("impulse_R1"));
+        });
+    d.emplace_back("R2_over_R1_force", "-", "ratio", "F_R2_peak / F_R1_peak (Fig. 5b)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"F_R2_peak", "F_R1_peak"})
+        .alias({"force_R2_over_R1_peak"})
+        .of([](const CaseView& v) { return ratio(v.metric("F_R2_peak"), v.metric("F_R1_peak")); });
+    d.emplace_back("force_attenuation_R2", "-", "ratio", "1 - F_R2_peak / F_R1_peak")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"R2_over_R1_force"})
+        .of([](const CaseView& v) { return 1.0 - v.metric("R2_over_R1_force"); });
+    d.emplace_back("raw_over_smoothed_R1", "-", "ratio", "F_R1_peak_raw / F_R1_peak")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"F_R1_peak_raw", "F_R1_peak"})
+        .of([](const CaseView& v) {
+            return ratio(v.metric("F_R1_peak_raw"), v.metric("F_R1_peak"));
+        });
+    std::vector<Metric> out;
+    for (auto& x : d) out.push_back(std::move(x.m));
+    return out;
+}
+
+// ---- run-up timing and the jet window ---------------------------------------------------------
+
+// Slit flux statistics over the jet phase (front at M1 until the R1 run-up peak): with `in`,
+// the time-mean slit flux over the time-mean M1 flux; without, the time mean of `out`.
+double psi_window(const CaseView& v, const char* in, const char* out, bool mean) {
+    const double t0 = v.metric("t_front_at_M1"), t1 = v.metric("t_runup_peak");
+    if (!std::isfinite(t0) || argmax(v.s("runup/R1")) <= 0) return kNaN;
+    const auto& t = v.s("t");
+    const auto& fo = v.s(std::string("flux/") + out);
+    const auto& fi = v.s(std::string("flux/") + (in ? in : out));
+    double si = 0, so = 0, n = 0;
+    for (size_t i = 0; i < t.size() && i < fo.size() && i < fi.size(); ++i)
+        if (t[i] >= t0 && t[i] <= t1) {
+            n += 1;
+            si += fi[i];
+            so += fo[i];
+        }
+    if (mean) return n > 0 ? so / n : kNaN;
+    return si > 0 ? so / si : kNaN;
+}
+
+std::vector<Metric> jet_metrics() {
+    std::vector<Def> d;
+    d.emplace_back("t_runup_peak", "s", "time of", "time of the largest R1 run-up (Fig. 9 b1)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:runup/R1", "series:t"})
+        .alias({"runup_peak_time"})
+        .of([](const CaseView& v) { return at(v.s("t"), argmax(v.s("runup/R1"))); });
+    d.emplace_back("t_runup_start", "s", "first crossing",
+                   "first time the R1 run-up exceeds 2 delta (Fig. 9 a1)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:runup/R1", "series:t"})
+        .alias({"runup_start_time"})
+        .of([](const CaseView& v) {
+            return at(v.s("t"), first_above(v.s("runup/R1"), 2 * v.spec().mean_diameter()));
+        });
+    d.emplace_back("psi_m_own_m1", "-", "ratio",
+                   "time-mean R1 slit momentum flux over the same case's M1 momentum flux, over "
+                   "the jet phase [t_front_at_M1, t_runup_peak] (for information: the paper's "
+                   "Psi_m is psi_m, over the free twin's flow)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:flux/momentum_out", "series:flux/momentum_in", "t_front_at_M1",
+                "t_runup_peak"})
+        .of([](const CaseView& v) { return psi_window(v, "momentum_in", "momentum_out", false); });
+    d.emplace_back("psi_e_own_m1", "-", "ratio",
+                   "as psi_m_own_m1 for the kinetic-energy fluxes (for information)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:flux/energy_out", "series:flux/energy_in", "t_front_at_M1", "t_runup_peak"})
+        .of([](const CaseView& v) { return psi_window(v, "energy_in", "energy_out", false); });
+    d.emplace_back("flux_momentum_out_mean", "N/m", "time mean",
+                   "time-mean R1 slit momentum flux per unit width over the jet phase")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:flux/momentum_out", "t_front_at_M1", "t_runup_peak"})
+        .of([](const CaseView& v) { return psi_window(v, nullptr, "momentum_out", true); });
+    d.emplace_back("flux_energy_out_mean", "W/m", "time mean",
+                   "time-mean R1 slit kinetic-energy flux per unit width over the jet phase")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:flux/energy_out", "t_front_at_M1", "t_runup_peak"})
+        .of([](const CaseView& v) { return psi_window(v, nullptr, "energy_out", true); });
+    std::vector<Metric> out;
+    for (auto& x : d) out.push_back(std::move(x.m));
+    return out;
+}
+
+// ---- energy (Figs. 2, 3) ----------------------------------------------------------------------
+
+double of_e0(const CaseView& v, double x) {
+    const double e0 = v.attr("E_0");
+    return positive(e0) && v.series("energy/E_k") ? x / e0 : kNaN;
+}
+
+std::vector<Metric> energy_metrics() {
+    std::vector<Def> d;
+    d.emplace_back("E_k_max_frac", "-", "maximum", "max over time of E_k / E_0 (Fig. 2)")
+        .scope(Scope::ledger)
+        .reads({"series:energy/E_k", "attr:E_0"})
+        .alias({"energy_Ek_peak_frac"})
+        .of([](const CaseView& v) { return of_e0(v, max_finite(v.s("energy/E_k"))); });
+    d.emplace_back("E_p_final_frac", "-", "final", "E_p / E_0 at the end of the run (Fig. 2)")
+        .scope(Scope::ledger)
+        .reads({"series:energy/E_p", "attr:E_0"})
+        .alias({"energy_Ep_final_frac", "ts_E_p_final_frac"})
+        .of([](const CaseView& v) { return of_e0(v, last(v.s("energy/E_p"))); });
+    d.emplace_back("E_d_pp_final_frac", "-", "final", "E_d^{p-p} / E_0 at the end (Figs. 2, 3a)")
+        .scope(Scope::ledger)
+        .reads({"series:energy/E_d_pp", "attr:E_0"})
+        .alias({"energy_Ed_pp_final_frac"})
+        .of([](const CaseView& v) { return of_e0(v, last(v.s("energy/E_d_pp"))); });
+    d.emplace_back("E_d_pf_final_frac", "-", "final", "E_d^{p-f} / E_0 at the end (Figs. 2, 3a)")
+        .scope(Scope::ledger)
+        .reads({"series:energy/E_d_pf", "attr:E_0"})
+        .alias({"energy_Ed_pf_final_frac"})
+        .of([](const CaseView& v) { return of_e0(v, last(v.s("energy/E_d_pf"))); });
+    d.emplace_back("E_d_pb_final_frac", "-", "final", "E_d^{p-b} / E_0 at the end (Fig. 2)")
+        .scope(Scope::ledger)
+        .reads({"series:energy/E_d_pb", "attr:E_0"})
+        .alias({"energy_Ed_pb_final_frac"})
+        .of([](const CaseView& v) { return of_e0(v, last(v.s("energy/E_d_pb"))); });
+    d.emplace_back("E_d_pb_peak_frac", "-", "maximum", "max over time of E_d^{p-b} / E_0 (Fig. 3b)")
+        .scope(Scope::ledger)
+        .reads({"series:energy/E_d_pb", "attr:E_0"})
+        .alias({"energy_Ed_pb_peak_frac", "ts_E_d_pb_peak_frac"})
+        .of([](const CaseView& v) { return of_e0(v, max_finite(v.s("energy/E_d_pb"))); });
+    d.emplace_back("E_r_final_frac", "-", "final", "E_r / E_0 at the end (carried out)")
+        .scope(Scope::ledger)
+        .reads({"series:energy/E_r", "attr:E_0"})
+        .of([](const CaseView& v) { return of_e0(v, last(v.s("energy/E_r"))); });
+    std::vector<Metric> out;
+    for (auto& x : d) out.push_back(std::move(x.m));
+    return out;
+}
+
+// ---- pair metrics: a baffle case and its free twin --------------------------------------------
+
+// rho_f = phi_f rho_s of the free flow, with phi_f its maximum over time (Fig. 13 caption).
+double rho_f(const PairView& p) { return p.f("phi_f_max") * paper::kParticleDensity; }
+
+double alpha_dyn(const PairView& p) {
+    const double u = p.f("u_f_max"), h = p.f("h_f_max"), rho = rho_f(p);
+    if (!positive(u) || !positive(h) || !positive(rho)) return kNaN;
+    return (p.b("F_R1_peak") / paper::kFlumeWidth) / (rho * u * u * h);
+}
+
+std::vector<Metric> pair_metrics() {
+    std::vector<Def> d;
+    d.emplace_back("alpha_dyn_R1", "-", "pair ratio",
+                   "measured alpha_dyn = F_n / (rho_f u_f^2 h_f) (Eq. 9): F_n = F_R1_peak per unit "
+                   "width (over W_F = 0.3 m); u_f_max, h_f_max and rho_f = phi_f_max rho_s of the "
+                   "free twin (Fig. 13 caption)")
+        .reads({"F_R1_peak (baffle)", "u_f_max (free)", "h_f_max (free)", "phi_f_max (free)"})
+        .of(alpha_dyn);
+    d.emplace_back("alpha_dyn_over_armanini", "-", "pair ratio",
+                   "alpha_dyn_R1 / (1 + 1/(2 N_Fr^2)), N_Fr of the free twin (Fig. 13b text)")
+        .reads({"alpha_dyn_R1", "N_Fr (free)"})
+        .of([](const PairView& p) {
+            const double n = p.f("N_Fr");
+            return positive(n) ? alpha_dyn(p) / (1.0 + 1.0 / (2.0 * n * n)) : kNaN;
+        });
+    d.emplace_back("runup_ratio_R1", "-", "pair ratio",
+                   "h_r_max / h_f_max: runup_R1_max of the baffle case over the free twin's "
+                   "h_f_max (Fig. 13a)")
+        .reads({"runup_R1_max (baffle)", "h_f_max (free)"})
+        .of([](const PairView& p) {
+            return positive(p.f("h_f_max")) ? p.b("runup_R1_max") / p.f("h_f_max") : kNaN;
+        });
+    d.emplace_back("runup_ratio_R1_fro", "-", "pair ratio",
+                   "runup_R1_max over the free twin's h_f_fro (Fig. 16)")
+        .reads({"runup_R1_max (baffle)", "h_f_fro (free)"})
+        .of([](const PairView& p) {
+            return positive(p.f("h_f_fro")) ? p.b("runup_R1_max") / p.f("h_f_fro") : kNaN;
+        });
+    d.emplace_back("psi_m", "-", "pair ratio",
+                   "Psi_m (Eq. 8): the time-mean slit momentum flux of the baffle case over the "
+                   "free twin's rho_f u_f^2 h_f (u_f_max, h_f_max, rho_f = phi_f_max rho_s)")
+        .reads({"flux_momentum_out_mean (baffle)", "u_f_max (free)", "h_f_max (free)",
+                "phi_f_max (free)"})
+        .of([](const PairView& p) {
+            const double u = p.f("u_f_max"), q = rho_f(p) * u * u * p.f("h_f_max");
+            return positive(q) ? p.b("flux_momentum_out_mean") / q : kNaN;
+        });
+    d.emplace_back("psi_e", "-", "pair ratio",
+                   "Psi_e (Eq. 13, kinetic energy as the paper estimates it): the time-mean slit "
+                   "kinetic-energy flux over the free twin's rho_f u_f^3 h_f / 2")
+        .reads({"flux_energy_out_mean (baffle)", "u_f_max (free)", "h_f_max (free)",
+                "phi_f_max (free)"})
+        .of([](const PairView& p) {
+            const double u = p.f("u_f_max"), q = 0.5 * rho_f(p) * u * u * u * p.f("h_f_max");
+            return positive(q) ? p.b("flux_energy_out_mean") / q : kNaN;
+        });
+    std::vector<Metric> out;
+    for (auto& x : d) out.push_back(std::move(x.m));
+    return out;
+}
+
+std::vector<Metric> energy_pair_metrics() {
+    std::vector<Def> d;
+    d.emplace_back("dE_d_pp_baffle_minus_free", "-", "pair difference",
+                   "E_d_pp_final_frac (baffle) - E_d_pp_final_frac (free) (Fig. 3a)")
+        .reads({"E_d_pp_final_frac (baffle)", "E_d_pp_final_frac (free)"})
+        .alias({"energy_Ed_pp_final_frac_increase", "energy_Ed_pp_increase"})
+        .of([](const PairView& p) { return p.b("E_d_pp_final_frac") - p.f("E_d_pp_final_frac"); });
+    d.emplace_back("dE_d_pf_baffle_minus_free", "-", "pair difference",
+                   "E_d_pf_final_frac (baffle) - E_d_pf_final_frac (free) (Fig. 3a)")
+        .reads({"E_d_pf_final_frac (baffle)", "E_d_pf_final_frac (free)"})
+        .of([](const PairView& p) { return p.b("E_d_pf_final_frac") - p.f("E_d_pf_final_frac"); });
+    d.emplace_back("dE_d_pf_free_minus_baffle", "-", "pair difference",
+                   "E_d_pf_final_frac (free) - E_d_pf_final_frac (baffle) (Fig. 3a)")
+        .reads({"E_d_pf_final_frac (free)", "E_d_pf_final_frac (baffle)"})
+        .alias({"energy_Ed_pf_final_frac_decrease", "energy_Ed_pf_decrease"})
+        .of([](const PairView& p) { return p.f("E_d_pf_final_frac") - p.b("E_d_pf_final_frac"); });
+    d.emplace_back("E_k_max_drop_free_minus_baffle", "-", "pair difference",
+                   "E_k_max_frac (free) - E_k_max_frac (baffle) (Fig. 2)")
+        .reads({"E_k_max_frac (free)", "E_k_max_frac (baffle)"})
+        .alias({"energy_Ek_peak_frac_drop"})
+        .of([](const PairView& p) { return p.f("E_k_max_frac") - p.b("E_k_max_frac"); });
+    std::vector<Metric> out;
+    for (auto& x : d) out.push_back(std::move(x.m));
+    return out;
+}
+
+}  // namespace
+
+const std::vector<Probe>& probes() {
+    static const std::vector<Probe> all = [] {
+        std::vector<Probe> v = flow_probes();
+        for (auto* part : {row_probes, energy_probes}) {
+            auto more = part();
+            v.insert(v.end(), more.begin(), more.end());
+        }
+        return v;
+    }();
+    return all;
+}
+
+const std::vector<Metric>& all() {
+    static const std::vector<Metric> list = [] {
+        std::vector<Metric> v;
+        for (auto* part : {m1_metrics, force_metrics, jet_metrics, energy_metrics, pair_metrics,
+                           energy_pair_metrics}) {
+            auto more = part();
+            v.insert(v.end(), more.begin(), more.end());
+        }
+        return v;
+    }();
+    return list;
+}
+
+Series derived_series(const exp::Case& c, const Series& raw) {
+    Series out;
+    if (!c.baffles()) return out;
+    for (const std::string R : {"R1", "R2"})
+        if (const auto it = raw.find("force/" + R + "_total"); it != raw.end())
+            out["force/" + R + "_smoothed"] = exp::fft_smooth(it->second, paper::kSmoothPoints);
+    return out;
+}
+
+}  // namespace bb::metrics
