@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "fit_file.hpp"
 #include "fits.hpp"
 #include "io/error.hpp"
 #include "io/json.hpp"
@@ -105,7 +106,6 @@ void run_fit(const FitArgs& a) {
         // Our DEM results: phi_f is measured per case, so --phi-f does not apply.
         fit::ResultsFitOptions opt;
         opt.results_dir = a.results_dir;
-        opt.reference_dir = ref::reference_dir(a.reference_dir);
         const fit::ResultsFit r = fit::fit_results(fit::load_results(a.results_dir), opt);
         std::cout << fit::to_text(r);
         if (!a.json_file.empty()) {
@@ -126,7 +126,9 @@ void run_fit(const FitArgs& a) {
     const fit::Refit r = fit::refit(cases, opt);
     std::cout << fit::to_text(r);
     if (!a.json_file.empty()) {
-        json::write_file(a.json_file, fit::to_json(r));
+        std::vector<std::string> used;
+        for (const auto& c : cases) used.push_back(c.label);
+        json::write_file(a.json_file, fit::with_header(fit::to_json(r), "published", used));
         std::cout << "\nwrote " << a.json_file << "\n";
     }
 }

@@ -8,10 +8,11 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <set>
 
+#include "fit_file.hpp"
 #include "io/error.hpp"
-#include "io/h5.hpp"
-#include "reference_tables.hpp"
+#include "registry.hpp"
 #include "strformat.hpp"
 
 namespace bb::fit {
@@ -24,13 +25,6 @@ bool ends_with(const std::string& s, const std::string& tail) {
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-double num(const h5::Group& g, const std::string& name) {
-    return g.has_attr(name) ? g.attr_double(name) : kNaN;
-}
-std::string text(const h5::Group& g, const std::string& name) {
-    return g.has_attr(name) ? g.attr_string(name) : "";
-}
-
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 // Eq. 18 where it can be evaluated, NaN otherwise (a negative radicand, psi_u <= 0, ...).
@@ -41,13 +35,6 @@ double runup_or_nan(double froude, double psi_e, double psi_m, const jet::Consta
     } catch (const UserError&) {
         return kNaN;
     }
-}
-
-// The twin's name: the last "-baffle" replaced by "-free".
-std::string twin_name(const std::string& name) {
-    const auto pos = name.rfind("-baffle");
-    if (pos == std::string::npos) return "";
-    return name.substr(0, pos) + "-free" + name.substr(pos + 7);
 }
 
 FitOutcome run_fit(size_t n, int needed, const std::function<FitResult()>& fit) {
@@ -71,6 +58,29 @@ FitOutcome run_fit(size_t n, int needed, const std::function<FitResult()>& fit) 
     return o;
 }
 
+ResultCase case_of(const std::shared_ptr<const results::File>& f) {
+    const exp::Case& c = f->spec();
+    ResultCase r;
+    r.file = f->path();
+    r.name = c.name;
+    r.family = c.family;
+    r.psd = c.psd;
+    r.variant = c.variant;
+    r.diameter_mm = c.family == "mono" ? c.diameter_mm : kNaN;
+    r.slope_deg = c.slope_deg;
+    r.u_f_max = f->metric("u_f_max");
+    r.h_f_max = f->metric("h_f_max");
+    r.phi_f_max = f->metric("phi_f_max");
+    r.phi_f_at_max = f->metric("phi_f_at_max");
+    r.froude = f->metric("N_Fr");
+    r.force_r1 = f->metric("F_R1_peak");
+    r.force_r2 = f->metric("F_R2_peak");
+    r.runup_r1 = f->metric("runup_R1_max");
+    r.psi_e = r.psi_m = kNaN;  // pair metrics: set once the twin is known
+    r.data = f;
+    return r;
+}
+
 }  // namespace
 
 ResultsScan load_results(const std::string& dir) {
@@ -78,7 +88,6 @@ ResultsScan load_results(const std::string& dir) {
     if (!fs::is_directory(dir))
         throw UserError("results folder '" + dir +
                         "' does not exist (run `bafflebench run` first)");
-    h5::quiet();
     std::vector<std::string> files;
     ResultsScan scan;
     for (const auto& e : fs::directory_iterator(dir)) {
@@ -91,48 +100,18 @@ ResultsScan load_results(const std::string& dir) {
         if (ends_with(p, ".h5")) files.push_back(p);
     }
     std::sort(files.begin(), files.end());
+    // The reader refuses a file whose case is not its file name's, so each case counts once.
     for (const auto& p : files) {
-        try {
-            const h5::File f = h5::File::open(p);
-            if (!f.has_attr("complete") || f.attr_double("complete") != 1.0) {
-                scan.skipped.push_back(p + ": root attribute complete != 1");
-                continue;
-            }
-            ResultCase c;
-            c.file = p;
-            c.name = text(f, "case");
-            c.family = text(f, "family");
-            c.psd = text(f, "psd");
-            c.variant = text(f, "variant");
-            c.diameter_mm = num(f, "diameter_mm");
-            c.slope_deg = num(f, "slope_deg");
-            if (c.name.empty()) c.name = fs::path(p).stem().string();
-            if (!f.exists("summary")) {
-                scan.skipped.push_back(p + ": no /summary group");
-                continue;
-            }
-            const h5::Group s = f.open_group("summary");
-            c.u_f_max = num(s, "u_f_max");
-            c.h_f_max = num(s, "h_f_max");
-            c.phi_f_max = num(s, "phi_f_max");
-            c.phi_f_at_max = num(s, "phi_f_at_max");
-            c.froude = num(s, "N_Fr");
-            c.force_r1 = num(s, "F_R1_peak");
-            c.force_r2 = num(s, "F_R2_peak");
-            c.runup_r1 = num(s, "runup_R1_max");
-            c.psi_e = num(s, "psi_e");
-            c.psi_m = num(s, "psi_m");
-            c.flux_momentum_out =
-                s.has_attr("flux_momentum_out_mean") ? num(s, "flux_momentum_out_mean") : kNaN;
-            c.flux_energy_out =
-                s.has_attr("flux_energy_out_mean") ? num(s, "flux_energy_out_mean") : kNaN;
-            scan.cases.push_back(c);
-        } catch (const UserError& e) {
-            scan.skipped.push_back(p + ": unreadable (" + e.what() + ")");
+        const results::Opened r = results::open(p);
+        if (!r.ok()) {
+            scan.skipped.push_back(p + ": " + results::state_name(r.state) + ": " + r.detail);
+            continue;
         }
+        scan.cases.push_back(case_of(r.file));
     }
     if (scan.cases.empty()) {
-        std::string msg = "no complete results file (*.h5 with complete = 1) in '" + dir + "'";
+        std::string msg =
+            "no usable results file (a complete, current-format <case>.h5) in '" + dir + "'";
         if (!scan.skipped.empty())
             msg += "; skipped " + std::to_string(scan.skipped.size()) + ", e.g. " +
                    scan.skipped.front();
@@ -141,135 +120,96 @@ ResultsScan load_results(const std::string& dir) {
     return scan;
 }
 
-double effective_diameter_mm(const ResultCase& c, const std::string& reference_dir) {
-    if (c.family == "mono") {
-        if (!positive(c.diameter_mm))
-            throw UserError(c.file + ": mono case without a positive diameter_mm");
-        return c.diameter_mm;
-    }
-    if (c.family == "bi") {
-        const auto t2 = ref::load("table2_psd.csv", reference_dir);
-        ref::Key k{"mass_fraction", "bi", 8.0, c.psd, std::nullopt, ""};
-        const double f8 = ref::value(t2, k);
-        k.diameter_mm = 16.0;
-        const double f16 = ref::value(t2, k);
-        return 8.0 * f8 + 16.0 * f16;
-    }
-    throw UserError(c.file + ": unknown family '" + c.family + "' (expected mono or bi)");
+namespace {
+
+// The registry's value of a metric for a case of the scan (its pair metrics from the scan's
+// twin), NaN when it cannot be computed.
+double reg(const ResultsScan& scan, const std::string& metric, const std::string& case_name) {
+    const metrics::CaseLookup lookup = [&](const std::string& n) -> const metrics::CaseView* {
+        for (const auto& c : scan.cases)
+            if (c.name == n) return c.data.get();
+        return nullptr;
+    };
+    return metrics::value(metric, case_name, lookup).value_or(kNaN);
 }
+
+// Everything a baffle case contributes, from the registry; the points it gives are added to `r`.
+ResultsCaseDerived derive(ResultsFit& r, size_t i, const std::map<std::string, int>& by_name) {
+    ResultCase& c = r.scan.cases[i];
+    const auto& k = r.options.constants;
+    const auto& pub = r.options.published;
+    ResultsCaseDerived d;
+    d.baffle = static_cast<int>(i);
+    const exp::Case& spec = c.data->spec();
+    if (const auto it = by_name.find(spec.twin()); it != by_name.end()) d.twin = it->second;
+    d.delta_mm = spec.mean_diameter() * 1e3;
+    d.sb_over_delta = jet::slit_ratio(k.slit_m, d.delta_mm);
+    d.froude = reg(r.scan, "N_Fr", c.name);
+    d.froude_from = d.twin >= 0 && positive(d.froude) ? "free twin" : "";
+    d.h_f = reg(r.scan, "h_f_max", c.name);
+    d.h_f_from = d.twin >= 0 ? "free twin" : "";
+    d.runup_meas = reg(r.scan, "runup_ratio_R1", c.name);
+    c.psi_e = reg(r.scan, "psi_e", c.name);
+    c.psi_m = reg(r.scan, "psi_m", c.name);
+    if (d.twin < 0)
+        r.notes.push_back(c.name + ": no free twin (" + spec.twin() +
+                          "): no psi_e, psi_m or alpha_0 point (each is relative to the free "
+                          "flow)");
+    d.psi_m_eq20 = positive(d.froude) ? jet::psi_m(d.froude, d.sb_over_delta, pub) : kNaN;
+    d.runup_eq18_published =
+        runup_or_nan(d.froude, jet::psi_e(d.sb_over_delta, pub), d.psi_m_eq20, k);
+    d.runup_eq18_measured = runup_or_nan(d.froude, c.psi_e, c.psi_m, k);
+    if (std::isfinite(c.psi_e)) {
+        d.psi_e_point = true;
+        r.psi_e_points.push_back({d.sb_over_delta, c.psi_e});
+        r.psi_e_labels.push_back(c.name);
+    } else if (d.twin >= 0) {
+        r.notes.push_back(c.name + ": psi_e not computable (slit flux or twin's flow missing)");
+    }
+    if (std::isfinite(c.psi_m) && positive(d.froude)) {
+        d.psi_m_point = true;
+        r.psi_m_points.push_back({d.froude, d.sb_over_delta, c.psi_m});
+        r.psi_m_labels.push_back(c.name);
+    } else if (d.twin >= 0) {
+        r.notes.push_back(c.name + ": psi_m or N_Fr not computable; no psi_m point");
+    }
+    d.u_f = d.phi_f = d.alpha_meas = d.alpha_no_alpha0 = d.alpha0_err = kNaN;
+    d.alpha_model_published = d.alpha_model_refit = kNaN;
+    if (c.family != "mono" || d.twin < 0) return d;
+    d.u_f = reg(r.scan, "u_f_max", c.name);
+    d.phi_f = reg(r.scan, "phi_f_max", c.name);
+    d.phi_f_from = positive(d.phi_f) ? "phi_f_max" : "";
+    d.alpha_meas = reg(r.scan, "alpha_dyn_R1", c.name);
+    if (!std::isfinite(d.alpha_meas) || !positive(d.froude)) {
+        r.notes.push_back(c.name +
+                          ": alpha_dyn_R1 or the twin's N_Fr not computable; no "
+                          "alpha_0 point");
+        return d;
+    }
+    const double runup = std::isfinite(d.runup_eq18_published) ? d.runup_eq18_published
+                                                               : 0.0;  // gamma_r = 0 drops it
+    d.alpha_no_alpha0 = jet::alpha_dyn(d.froude, d.psi_m_eq20, runup, 0.0, k);
+    d.alpha0_err = d.alpha_meas - d.alpha_no_alpha0;
+    d.alpha_model_published = d.alpha_no_alpha0 + jet::alpha0(d.froude, pub);
+    d.alpha0_point = true;
+    r.alpha0_points.push_back({d.froude, d.alpha0_err});
+    r.alpha0_labels.push_back(c.name);
+    return d;
+}
+
+}  // namespace
 
 ResultsFit fit_results(ResultsScan scan, const ResultsFitOptions& opt) {
     ResultsFit r;
     r.options = opt;
     r.scan = std::move(scan);
-    const auto& cases = r.scan.cases;
     const auto& k = opt.constants;
     const auto& pub = opt.published;
-
     std::map<std::string, int> by_name;
-    for (size_t i = 0; i < cases.size(); ++i) by_name[cases[i].name] = static_cast<int>(i);
-
-    for (size_t i = 0; i < cases.size(); ++i) {
-        ResultCase c = cases[i];
-        if (c.variant != "baffle") continue;
-        ResultsCaseDerived d;
-        d.baffle = static_cast<int>(i);
-        const auto it = by_name.find(twin_name(c.name));
-        if (it != by_name.end() && cases[static_cast<size_t>(it->second)].variant == "free")
-            d.twin = it->second;
-        const ResultCase* tw = d.twin >= 0 ? &cases[static_cast<size_t>(d.twin)] : nullptr;
-        d.delta_mm = effective_diameter_mm(c, opt.reference_dir);
-        d.sb_over_delta = jet::slit_ratio(k.slit_m, d.delta_mm);
-        if (tw && positive(tw->froude)) {
-            d.froude = tw->froude;
-            d.froude_from = "free twin";
-        } else {
-            d.froude = c.froude;
-            d.froude_from = "baffle case";
-            r.notes.push_back(
-                c.name + ": " +
-                (tw ? "free twin has no N_Fr" : "no free twin (" + twin_name(c.name) + ")") +
-                "; N_Fr from the baffle case itself");
-        }
-        if (tw && positive(tw->h_f_max)) {
-            d.h_f = tw->h_f_max;
-            d.h_f_from = "free twin";
-        } else {
-            d.h_f = c.h_f_max;
-            d.h_f_from = "baffle case";
-        }
-        d.runup_meas = positive(d.h_f) ? c.runup_r1 / d.h_f : kNaN;
-        // Eqs. 8 and 13: the discharge through R1's slits relative to the INCOMING flow, which
-        // the model takes from the free flow: Ψm = (slit momentum flux)/(ρ_f u_f² h_f),
-        // Ψe = (slit kinetic-energy flux)/(½ ρ_f u_f³ h_f) (the paper estimates Ψe "mainly from
-        // the data of kinetic energy"), ρ_f = φ_f ρ_s with the twin's φ_f, u_f, h_f maxima.
-        if (tw && positive(tw->u_f_max) && positive(tw->h_f_max) &&
-            std::isfinite(c.flux_momentum_out) && std::isfinite(c.flux_energy_out)) {
-            const double phi = positive(tw->phi_f_max) ? tw->phi_f_max : tw->phi_f_at_max;
-            if (positive(phi)) {
-                const double rho_f = phi * jet::kRhoS;
-                c.psi_m = c.flux_momentum_out / (rho_f * tw->u_f_max * tw->u_f_max * tw->h_f_max);
-                c.psi_e = c.flux_energy_out /
-                          (0.5 * rho_f * tw->u_f_max * tw->u_f_max * tw->u_f_max * tw->h_f_max);
-            }
-        } else {
-            r.notes.push_back(c.name +
-                              ": no free twin with u_f, h_f, phi_f: psi_e, psi_m are the slit "
-                              "fluxes over the baffle case's own M1 flux");
-        }
-        d.psi_m_eq20 = positive(d.froude) ? jet::psi_m(d.froude, d.sb_over_delta, pub) : kNaN;
-        d.runup_eq18_published =
-            runup_or_nan(d.froude, jet::psi_e(d.sb_over_delta, pub), d.psi_m_eq20, k);
-        d.runup_eq18_measured = runup_or_nan(d.froude, c.psi_e, c.psi_m, k);
-
-        if (std::isfinite(c.psi_e)) {
-            d.psi_e_point = true;
-            r.psi_e_points.push_back({d.sb_over_delta, c.psi_e});
-            r.psi_e_labels.push_back(c.name);
-        } else {
-            r.notes.push_back(c.name + ": summary psi_e is NaN; no psi_e point");
-        }
-        if (std::isfinite(c.psi_m) && positive(d.froude)) {
-            d.psi_m_point = true;
-            r.psi_m_points.push_back({d.froude, d.sb_over_delta, c.psi_m});
-            r.psi_m_labels.push_back(c.name);
-        } else {
-            r.notes.push_back(c.name + ": summary psi_m or N_Fr is NaN; no psi_m point");
-        }
-
-        d.u_f = d.phi_f = d.alpha_meas = d.alpha_no_alpha0 = d.alpha0_err = kNaN;
-        d.alpha_model_published = d.alpha_model_refit = kNaN;
-        if (c.family == "mono" && tw) {
-            d.u_f = tw->u_f_max;
-            if (positive(tw->phi_f_max)) {
-                d.phi_f = tw->phi_f_max;
-                d.phi_f_from = "phi_f_max";
-            } else if (positive(tw->phi_f_at_max)) {
-                d.phi_f = tw->phi_f_at_max;
-                d.phi_f_from = "phi_f_at_max";
-            }
-            if (positive(d.u_f) && positive(d.h_f) && positive(d.phi_f) && positive(d.froude) &&
-                std::isfinite(c.force_r1) && d.froude_from == "free twin") {
-                d.alpha_meas = jet::measured_alpha_dyn(c.force_r1, d.u_f, d.h_f, d.phi_f);
-                const double runup = std::isfinite(d.runup_eq18_published)
-                                         ? d.runup_eq18_published
-                                         : 0.0;  // gamma_r = 0 removes the run-up term anyway
-                d.alpha_no_alpha0 = jet::alpha_dyn(d.froude, d.psi_m_eq20, runup, 0.0, k);
-                d.alpha0_err = d.alpha_meas - d.alpha_no_alpha0;
-                d.alpha_model_published = d.alpha_no_alpha0 + jet::alpha0(d.froude, pub);
-                d.alpha0_point = true;
-                r.alpha0_points.push_back({d.froude, d.alpha0_err});
-                r.alpha0_labels.push_back(c.name);
-            } else {
-                r.notes.push_back(c.name +
-                                  ": free twin lacks u_f_max, h_f_max, phi_f or N_Fr, or "
-                                  "F_R1_peak is NaN; no alpha_0 point");
-            }
-        } else if (c.family == "mono") {
-            r.notes.push_back(c.name + ": no free twin; no alpha_0 point");
-        }
-        r.derived.push_back(d);
-    }
+    for (size_t i = 0; i < r.scan.cases.size(); ++i)
+        if (r.scan.cases[i].variant == "free") by_name[r.scan.cases[i].name] = static_cast<int>(i);
+    for (size_t i = 0; i < r.scan.cases.size(); ++i)
+        if (r.scan.cases[i].variant == "baffle") r.derived.push_back(derive(r, i, by_name));
 
     r.psi_e = run_fit(r.psi_e_points.size(), 3, [&] { return fit_psi_e(r.psi_e_points, pub); });
     r.psi_m = run_fit(r.psi_m_points.size(), 4, [&] { return fit_psi_m(r.psi_m_points, pub); });
@@ -317,6 +257,16 @@ json::Value fit_json(const FitOutcome& o, json::Array points) {
 }
 
 }  // namespace
+
+std::vector<std::string> cases_used(const ResultsFit& r) {
+    std::set<std::string> used;
+    for (const auto* labels : {&r.psi_e_labels, &r.psi_m_labels, &r.alpha0_labels})
+        for (const auto& n : *labels) {
+            used.insert(n);
+            used.insert(exp::find_case(n).twin());  // every point is relative to the free twin
+        }
+    return {used.begin(), used.end()};
+}
 
 json::Value to_json(const ResultsFit& r) {
     const auto& pub = r.options.published;
@@ -381,16 +331,18 @@ json::Value to_json(const ResultsFit& r) {
     }
     root["psi_e"] = fit_json(r.psi_e, pe);
     root["psi_e"]["method"] =
-        "summary psi_e (slit energy-flux ratio) of each baffle case against S_B/delta; delta = "
-        "diameter (mono) or 8 f8 + 16 f16 from Table 2 mass fractions (bi)";
+        "registry metric psi_e (slit kinetic-energy flux over the free twin's, Eq. 13) of each "
+        "baffle case with a twin against S_B/delta; delta = the catalog's mass-weighted mean "
+        "diameter (Table 2 for mixtures)";
     root["psi_m"] = fit_json(r.psi_m, pm);
     root["psi_m"]["method"] =
-        "summary psi_m (slit momentum-flux ratio) of each baffle case against N_Fr (free twin's, "
-        "else the baffle case's own) and S_B/delta; x0 fixed at the published value";
+        "registry metric psi_m (slit momentum flux over the free twin's, Eq. 8) of each baffle "
+        "case with a twin against the twin's N_Fr and S_B/delta; x0 fixed at the published "
+        "value";
     root["alpha0"] = fit_json(r.alpha0, a0);
     root["alpha0"]["method"] =
-        "mono baffle cases with a free twin: alpha0_error = (F_R1/W_F)/(phi_f rho_s u_f^2 h_f) "
-        "(twin's phi_f_max or phi_f_at_max, u_f_max, h_f_max) - Eq. 9 with alpha_0 = 0 (psi_m "
+        "mono baffle cases with a free twin: alpha0_error = alpha_dyn_R1 (registry: "
+        "(F_R1/W_F)/(phi_f_max rho_s u_f^2 h_f) of the twin) - Eq. 9 with alpha_0 = 0 (psi_m "
         "from Eq. 20 as published, twin's N_Fr); fitted as p*N_Fr^q";
 
     json::Array list;
@@ -451,12 +403,14 @@ json::Value to_json(const ResultsFit& r) {
 
     const auto& k = r.options.constants;
     json::Object as = model_assumptions(k);
-    as["phi_f_note"] = "measured per case in the free-flow twin (phi_f_max, else phi_f_at_max)";
+    as["phi_f_note"] =
+        "phi_f_max of the free-flow twin (Fig. 13 caption: \"maximum flow density\"), the one "
+        "phi_f of the registry's alpha_dyn_R1, psi_e and psi_m";
     as["bi_delta_note"] =
         "bi cases: delta = mass-weighted mean diameter 8 f8 + 16 f16 (Table 2 mass fractions)";
-    as["froude_note"] = "N_Fr of the free-flow twin when present, else of the baffle case itself";
+    as["froude_note"] = "N_Fr of the free-flow twin; a baffle case without its twin gives no point";
     root["assumptions"] = as;
-    return root;
+    return with_header(root, "results", cases_used(r));
 }
 
 std::string to_text(const ResultsFit& r) {
@@ -465,15 +419,15 @@ std::string to_text(const ResultsFit& r) {
     const auto& k = r.options.constants;
     size_t n_baffle = r.derived.size();
     std::string s = "bafflebench fit --source results: " + std::to_string(cases.size()) +
-                    " complete file(s) in " + r.options.results_dir + " (" +
+                    " usable file(s) in " + r.options.results_dir + " (" +
                     std::to_string(n_baffle) + " baffle, " +
                     std::to_string(cases.size() - n_baffle) + " other), " +
                     std::to_string(r.scan.skipped.size()) + " skipped\n";
     for (const auto& sk : r.scan.skipped) s += "  skipped " + sk + "\n";
     s += strformat(
         "assumptions: rho_s = %g kg/m^3, W_F = %g m, kappa_f = %g, kappa_o = %g, gamma_r = %g, "
-        "B = %g, S_B = %g mm; N_Fr, u_f, h_f, phi_f from the free-flow twin (-free) where "
-        "present; bi cases use delta = 8 f8 + 16 f16 (Table 2 mass fractions)\n",
+        "B = %g, S_B = %g mm; N_Fr, u_f, h_f, phi_f_max from the free-flow twin (-free); bi "
+        "cases use delta = 8 f8 + 16 f16 (Table 2 mass fractions)\n",
         jet::kRhoS, jet::kFlumeWidth, k.kappa_f, k.kappa_o, k.gamma_r, k.opening_ratio,
         k.slit_m * 1e3);
     for (const auto& n : r.notes) s += "  note: " + n + "\n";
@@ -484,7 +438,7 @@ std::string to_text(const ResultsFit& r) {
         return coefficient_lines(*o.result);
     };
 
-    s += "(a) psi_e = a + b*S_B/delta (Eq. 19), from the summary psi_e of the baffle cases\n";
+    s += "(a) psi_e = a + b*S_B/delta (Eq. 19), from the registry's psi_e of the baffle cases\n";
     s += coef_lines(r.psi_e);
     s += "  case                    delta  S_B/d   psi_e  Eq.19   fit\n";
     size_t i = 0;
@@ -496,7 +450,8 @@ std::string to_text(const ResultsFit& r) {
                        at(r.psi_e, &FitResult::fitted, i++));
     }
 
-    s += "\n(b) psi_m = (c + d*N_Fr)*(1 + k*(S_B/delta - x0)) (Eq. 20), from the summary psi_m\n";
+    s +=
+        "\n(b) psi_m = (c + d*N_Fr)*(1 + k*(S_B/delta - x0)) (Eq. 20), from the registry's psi_m\n";
     s += coef_lines(r.psi_m);
     s += "  case                    N_Fr (from)          S_B/d   psi_m  Eq.20   fit\n";
     i = 0;

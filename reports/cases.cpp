@@ -1,14 +1,18 @@
-// The case catalog as the report sees it, and reading one results file (RESULTS_FORMAT.md).
+// The case catalog as the report sees it, and reading one results file: both are the
+// experiments' metrics layer (catalog.hpp, results_file.hpp, registry.hpp) seen through the
+// report's facade (CaseSpec, CaseData).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
+#include "catalog.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
-#include "io/h5.hpp"
+#include "registry.hpp"
 #include "report.hpp"
+#include "results_file.hpp"
 
 namespace bb::report {
 
@@ -20,59 +24,30 @@ std::string fmt_g(double v) {
     std::snprintf(buf, sizeof buf, "%g", v);
     return buf;
 }
-std::vector<double> read_if(const h5::Group& g, const std::string& name) {
-    if (name.find('/') != std::string::npos) {
-        const std::string grp = name.substr(0, name.find('/'));
-        if (!g.exists(grp)) return {};
-    }
-    return g.exists(name) ? g.read(name) : std::vector<double>{};
-}
 
-double trapz(const std::vector<double>& t, const std::vector<double>& y) {
-    double s = 0;
-    for (size_t i = 1; i < t.size() && i < y.size(); ++i)
-        if (std::isfinite(y[i]) && std::isfinite(y[i - 1]))
-            s += 0.5 * (y[i] + y[i - 1]) * (t[i] - t[i - 1]);
-    return s;
-}
-
-// Values the claims need that /summary does not hold, from /timeseries (prefix ts_).
-void add_series_values(const h5::Group& ts, std::map<std::string, double>& out) {
-    const auto t = read_if(ts, "t");
-    if (t.size() < 2) return;
-    if (ts.exists("energy")) {
-        h5::Group e = ts.open_group("energy");
-        const double e0 = e.has_attr("E_0") ? e.attr_double("E_0") : NAN;
-        if (std::isfinite(e0) && e0 > 0) {
-            if (auto v = read_if(ts, "energy/E_p"); !v.empty())
-                out["ts_E_p_final_frac"] = v.back() / e0;
-            if (auto v = read_if(ts, "energy/E_d_pb"); !v.empty()) {
-                double m = -INFINITY;
-                for (double x : v)
-                    if (std::isfinite(x)) m = std::max(m, x);
-                if (std::isfinite(m)) out["ts_E_d_pb_peak_frac"] = m / e0;
-            }
-        }
-    }
-    for (const char* r : {"R1", "R2"}) {
-        const std::string R = r;
-        const auto tot = read_if(ts, "force/" + R + "_total");
-        if (tot.size() != t.size()) continue;
-        out["ts_impulse_" + R] = trapz(t, tot);
-        if (auto d = read_if(ts, "force/" + R + "_dynamic"); d.size() == t.size())
-            out["ts_impulse_" + R + "_dynamic"] = trapz(t, d);
-        const auto sm = read_if(ts, "force/" + R + "_smoothed");
-        const auto d16 = read_if(ts, "force/" + R + "_d16");
-        if (sm.size() == t.size() && d16.size() == t.size()) {
-            size_t k = 0;
-            for (size_t i = 1; i < sm.size(); ++i)
-                if (sm[i] > sm[k]) k = i;
-            if (tot[k] != 0) out["ts_share_d16_" + R + "_at_peak"] = d16[k] / tot[k];
-        }
-    }
+CaseSpec spec_of(const exp::Case& c) {
+    return {c.family, c.family == "mono" ? c.diameter_mm : 0.0, c.psd, c.slope_deg, c.variant};
 }
 
 }  // namespace
+
+// Results files of one folder, opened (and checked) once each; a pair metric asks for the twin.
+class Folder {
+  public:
+    explicit Folder(std::string dir) : dir_(std::move(dir)) {}
+    const metrics::CaseView* view(const std::string& name) {
+        auto it = open_.find(name);
+        if (it == open_.end()) {
+            const results::Opened r = results::open(results::path_for(dir_, name), name);
+            it = open_.emplace(name, r.ok() ? r.file : nullptr).first;
+        }
+        return it->second.get();
+    }
+
+  private:
+    std::string dir_;
+    std::map<std::string, std::shared_ptr<const results::File>> open_;
+};
 
 std::string CaseSpec::stem() const {
     if (family == "mono") return "mono-d" + fmt_g(diameter_mm) + "-a" + fmt_g(slope_deg);
@@ -84,13 +59,7 @@ std::string CaseSpec::stem() const {
 const std::vector<CaseSpec>& catalog() {
     static const std::vector<CaseSpec> all = [] {
         std::vector<CaseSpec> v;
-        for (double d : {7.0, 8.0, 10.0, 12.5, 14.0, 16.0})
-            for (double a : {25.0, 30.0, 35.0, 40.0, 45.0})
-                for (const char* var : {"baffle", "free"}) v.push_back({"mono", d, "", a, var});
-        for (int p = 1; p <= 6; ++p)
-            for (double a : {25.0, 35.0, 45.0})
-                for (const char* var : {"baffle", "free"})
-                    v.push_back({"bi", 0.0, "PSD" + std::to_string(p), a, var});
+        for (const auto& c : exp::all_cases()) v.push_back(spec_of(c));
         return v;
     }();
     return all;
@@ -102,61 +71,59 @@ std::optional<CaseSpec> parse_case(const std::string& name) {
     return std::nullopt;
 }
 
+const metrics::CaseView* CaseData::view() const {
+    if (!ok()) return nullptr;
+    if (file) return file.get();
+    if (!memory) {
+        static const metrics::Series none;
+        const exp::Case* c = nullptr;
+        for (const auto& x : exp::all_cases())
+            if (x.name == name) c = &x;
+        if (!c) return nullptr;
+        memory = std::make_shared<metrics::MemoryCase>(*c, none, root_numbers, summary);
+    }
+    return memory.get();
+}
+
 std::optional<double> CaseData::get(const std::string& key) const {
-    auto it = summary.find(key);
-    if (it == summary.end() || !std::isfinite(it->second)) return std::nullopt;
-    return it->second;
+    const metrics::CaseView* self = view();
+    if (!self) return std::nullopt;
+    const metrics::Metric* m = metrics::find(key);
+    double v = metrics::kNaN;
+    if (!m) {
+        // Not a registry metric: a value a hand-made file stored under another name.
+        const auto it = summary.find(key);
+        v = it == summary.end() ? metrics::kNaN : it->second;
+    } else if (!m->pair()) {
+        v = self->metric(m->name);
+    } else {
+        if (!siblings) siblings = std::make_shared<Folder>(fs::path(path).parent_path().string());
+        const auto x = metrics::value(m->name, name, [&](const std::string& n) {
+            return n == name ? self : path.empty() ? nullptr : siblings->view(n);
+        });
+        v = x.value_or(metrics::kNaN);
+    }
+    if (!std::isfinite(v)) return std::nullopt;
+    return v;
 }
 
 CaseData read_case(const std::string& results_dir, const std::string& name) {
     CaseData c;
     c.name = name;
-    const fs::path final_path = fs::path(results_dir) / (name + ".h5");
-    c.path = final_path.string();
-    if (!fs::exists(final_path)) {
-        if (fs::exists(fs::path(results_dir) / (name + ".h5.part"))) {
-            c.state = "partial";
-            c.detail = "only " + name + ".h5.part exists (run unfinished or killed)";
-        } else {
-            c.state = "missing";
-            c.detail = "no results file";
-        }
-        return c;
-    }
-    h5::quiet();
-    try {
-        h5::File f = h5::File::open(c.path);
-        for (const auto& a : f.attr_names()) {
-            try {
-                c.root_numbers[a] = f.attr_double(a);
-            } catch (const std::exception&) {
-                try {
-                    c.root_strings[a] = f.attr_string(a);
-                } catch (const std::exception&) {
-                }
-            }
-        }
-        auto complete = c.root_numbers.find("complete");
-        if (complete == c.root_numbers.end() || complete->second != 1.0) {
-            c.state = "incomplete";
-            c.detail = "root attribute complete != 1";
-            return c;
-        }
-        if (f.exists("summary")) {
-            h5::Group s = f.open_group("summary");
-            for (const auto& a : s.attr_names()) {
-                try {
-                    c.summary[a] = s.attr_double(a);
-                } catch (const std::exception&) {
-                }
-            }
-        }
-        if (f.exists("timeseries")) add_series_values(f.open_group("timeseries"), c.summary);
-        c.state = "ok";
-    } catch (const std::exception& e) {
-        c.state = "unreadable";
-        c.detail = e.what();
-    }
+    c.path = results::path_for(results_dir, name);
+    const results::Opened r = results::open(c.path, name);
+    c.state = r.ok() ? "ok" : results::state_name(r.state);
+    c.detail = r.detail;
+    if (!r.ok()) return c;
+    c.file = r.file;
+    const results::Result& h = r.file->header();
+    c.summary = h.summary;
+    c.root_numbers = h.numbers;
+    c.root_strings = h.strings;
+    c.root_strings["case"] = h.case_name;
+    c.root_strings["fidelity"] = h.fidelity;
+    c.root_strings["parameter_key"] = h.parameter_key;
+    c.root_strings["choices"] = h.choices_json;
     return c;
 }
 

@@ -11,14 +11,12 @@
 #include "io/error.hpp"
 #include "jet_model.hpp"
 #include "reference_tables.hpp"
+#include "registry.hpp"
 #include "report.hpp"
 
 namespace bb::report {
 
 namespace {
-
-constexpr double kRhoS = jet::kRhoS;         // particle density, Table 1
-constexpr double kWidth = jet::kFlumeWidth;  // W_F: forces in the results are per 0.3 m width
 
 std::string trim(const std::string& s) {
     size_t a = s.find_first_not_of(" \t\r\n"), b = s.find_last_not_of(" \t\r\n");
@@ -50,28 +48,6 @@ std::string field(const std::map<std::string, std::string>& r, const std::string
 }
 
 bool is_wild(const std::string& s) { return s.empty() || s == "*"; }
-
-// Both variants of a case's stem, from a full name or a stem.
-std::string stem_of(const std::string& name) {
-    for (const char* suffix : {"-baffle", "-free"}) {
-        const std::string s = suffix;
-        if (name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0)
-            return name.substr(0, name.size() - s.size());
-    }
-    return name;
-}
-
-const CaseData* lookup(const std::map<std::string, CaseData>& cases, const std::string& name) {
-    auto it = cases.find(name);
-    return it == cases.end() || !it->second.ok() ? nullptr : &it->second;
-}
-
-std::optional<double> attr(const std::map<std::string, CaseData>& cases, const std::string& name,
-                           const std::string& key) {
-    const CaseData* c = lookup(cases, name);
-    if (!c) return std::nullopt;
-    return c->get(key);
-}
 
 }  // namespace
 
@@ -209,115 +185,46 @@ const std::vector<std::pair<std::string, std::string>>& supported_metrics() {
 }
 
 const std::vector<std::pair<std::string, std::string>>& generic_metric_docs() {
-    static const std::vector<std::pair<std::string, std::string>> m = {
-        {"<summary attribute>",
-         "any /summary attribute of the named case, else of its baffle/free partner (e.g. "
-         "E_k_max_frac, E_d_pb_final_frac, "
-         "static_share_R1_at_peak, share_d16_R1_at_peak, F_R1_peak, N_Fr, psi_e)"},
-        {"R2_over_R1_force", "F_R2_peak / F_R1_peak of the baffle case"},
-        {"force_attenuation_R2", "1 - F_R2_peak / F_R1_peak of the baffle case"},
-        {"dE_d_pp_baffle_minus_free", "E_d_pp_final_frac(baffle) - E_d_pp_final_frac(free)"},
-        {"dE_d_pf_baffle_minus_free", "E_d_pf_final_frac(baffle) - E_d_pf_final_frac(free)"},
-        {"runup_ratio_R1", "runup_R1_max(baffle) / h_f_max(free)  (Fig. 13a measured)"},
-        {"runup_ratio_R1_fro", "runup_R1_max(baffle) / h_f_fro(free)  (Fig. 16 measured)"},
-        {"alpha_dyn_R1",
-         "(F_R1_peak/0.3 m) / (phi_f_at_max*2650*u_f_max^2*h_f_max)  (Fig. 13b measured)"},
-        {"alpha_dyn_over_armanini", "alpha_dyn_R1 / (1 + 1/(2 N_Fr^2))"},
-        {"N_Fr_prime_over_N_Fr", "N_Fr_prime / N_Fr of the free case"},
-        {"dynamic_share_R1_at_peak", "1 - static_share_R1_at_peak"},
-        {"share_d8_R1_at_peak", "1 - share_d16_R1_at_peak (bi)"},
-        {"raw_over_smoothed_R1", "F_R1_peak_raw / F_R1_peak"},
-        {"ratio:<m>", "m(first case) / m(second case); exactly two cases"},
-        {"diff:<m>", "m(first case) - m(second case); exactly two cases"},
-        {"max:<m>, min:<m>, mean:<m>", "aggregate of m over the listed cases"},
-        {"<m> (several cases)", "every case must satisfy the comparison; the worst is shown"},
-        {"trend: <y> vs <x>",
-         "Kendall tau of y against x over the listed cases; published > 0 means "
-         "increasing; passes when direction*tau >= lower (lower empty: tau must be ±1)"},
-    };
+    // The registry's metrics (bafflebench metrics), then the claim forms built on them.
+    static const std::vector<std::pair<std::string, std::string>> m = [] {
+        std::vector<std::pair<std::string, std::string>> v;
+        for (const auto& x : metrics::all()) {
+            std::string doc = x.doc + (x.pair() ? " (pair: baffle case and free twin)" : "");
+            for (const auto& a : x.aliases) doc += "; also named " + a;
+            v.push_back({x.name, doc});
+        }
+        v.push_back({"ratio:<m>", "m(first case) / m(second case); exactly two cases"});
+        v.push_back({"diff:<m>", "m(first case) - m(second case); exactly two cases"});
+        v.push_back({"max:<m>, min:<m>, mean:<m>", "aggregate of m over the listed cases"});
+        v.push_back(
+            {"<m> (several cases)", "every case must satisfy the comparison; the worst is shown"});
+        v.push_back({"trend: <y> vs <x>",
+                     "Kendall tau of y against x over the listed cases; published > 0 means "
+                     "increasing; passes when direction*tau >= lower (lower empty: tau must be "
+                     "±1)"});
+        return v;
+    }();
     return m;
 }
 
+// A metric of a case by the registry's rules (registry.hpp): a case metric from its home variant
+// (Table 3 quantities from the free case, forces and run-up from the baffle case, energy from
+// the case named), a pair metric from the stem's baffle case and free twin. A name the registry
+// does not know is read as stored in the named case's /summary, then its partner's.
 std::optional<double> case_metric(const std::string& metric, const std::string& case_name,
                                   const std::map<std::string, CaseData>& cases) {
-    const std::string stem = stem_of(case_name);
-    const std::string baffle = stem + "-baffle", free = stem + "-free";
-    auto b = [&](const char* k) { return attr(cases, baffle, k); };
-    auto f = [&](const char* k) { return attr(cases, free, k); };
-    if (metric == "R2_over_R1_force" || metric == "force_attenuation_R2") {
-        auto r1 = b("F_R1_peak"), r2 = b("F_R2_peak");
-        if (!r1 || !r2 || *r1 == 0) return std::nullopt;
-        return metric == "R2_over_R1_force" ? *r2 / *r1 : 1.0 - *r2 / *r1;
-    }
-    if (metric == "dE_d_pp_baffle_minus_free" || metric == "dE_d_pf_baffle_minus_free") {
-        const char* k =
-            metric == "dE_d_pp_baffle_minus_free" ? "E_d_pp_final_frac" : "E_d_pf_final_frac";
-        auto x = b(k), y = f(k);
-        if (!x || !y) return std::nullopt;
-        return *x - *y;
-    }
-    if (metric == "E_k_max_drop_free_minus_baffle") {
-        auto x = f("E_k_max_frac"), y = b("E_k_max_frac");
-        if (!x || !y) return std::nullopt;
-        return *x - *y;
-    }
-    if (metric == "dE_d_pf_free_minus_baffle") {
-        auto x = f("E_d_pf_final_frac"), y = b("E_d_pf_final_frac");
-        if (!x || !y) return std::nullopt;
-        return *x - *y;
-    }
-    if (metric == "E_d_pb_peak_frac") {
-        if (auto x = b("ts_E_d_pb_peak_frac")) return x;
-        return b("E_d_pb_final_frac");
-    }
-    if (metric == "dynamic_share_R1_impulse") {
-        auto d = b("ts_impulse_R1_dynamic"), t = b("ts_impulse_R1");
-        if (!d || !t || *t == 0) return std::nullopt;
-        return *d / *t;
-    }
-    if (metric == "runup_ratio_R1" || metric == "runup_ratio_R1_fro") {
-        auto h = b("runup_R1_max");
-        auto d = f(metric == "runup_ratio_R1" ? "h_f_max" : "h_f_fro");
-        if (!h || !d || *d <= 0) return std::nullopt;
-        return *h / *d;
-    }
-    if (metric == "alpha_dyn_R1" || metric == "alpha_dyn_over_armanini") {
-        auto F = b("F_R1_peak"), u = f("u_f_max"), h = f("h_f_max"), phi = f("phi_f_at_max");
-        if (!F || !u || !h || !phi || *u <= 0 || *h <= 0 || *phi <= 0) return std::nullopt;
-        const double a = (*F / kWidth) / (*phi * kRhoS * *u * *u * *h);
-        if (metric == "alpha_dyn_R1") return a;
-        auto n = f("N_Fr");
-        if (!n || *n <= 0) return std::nullopt;
-        return a / (1.0 + 1.0 / (2.0 * *n * *n));
-    }
-    if (metric == "N_Fr_prime_over_N_Fr") {
-        auto p = f("N_Fr_prime"), n = f("N_Fr");
-        if (!p || !n || *n == 0) return std::nullopt;
-        return *p / *n;
-    }
-    auto named = [&](const std::string& k) -> std::optional<double> {
-        // The named case first, then its partner of the same stem (free-flow quantities such
-        // as N_Fr live in the -free file, forces in the -baffle file).
-        const bool is_free = case_name == free;
-        if (auto v = attr(cases, is_free ? free : baffle, k)) return v;
-        return attr(cases, is_free ? baffle : free, k);
+    const metrics::CaseLookup lookup = [&](const std::string& n) -> const metrics::CaseView* {
+        const auto it = cases.find(n);
+        return it == cases.end() ? nullptr : it->second.view();
     };
-    if (metric == "dynamic_share_R1_at_peak") {
-        auto s = named("static_share_R1_at_peak");
-        if (!s) return std::nullopt;
-        return 1.0 - *s;
-    }
-    if (metric == "share_d8_R1_at_peak") {
-        auto s = named("share_d16_R1_at_peak");
-        if (!s) return std::nullopt;
-        return 1.0 - *s;
-    }
-    if (metric == "raw_over_smoothed_R1") {
-        auto raw = named("F_R1_peak_raw"), sm = named("F_R1_peak");
-        if (!raw || !sm || *sm == 0) return std::nullopt;
-        return *raw / *sm;
-    }
-    return named(metric);
+    if (metrics::find(metric)) return metrics::value(metric, case_name, lookup);
+    const auto twin = case_name.size() > 5 && case_name.rfind("-free") == case_name.size() - 5
+                          ? case_name.substr(0, case_name.size() - 5) + "-baffle"
+                          : case_name.substr(0, case_name.rfind('-') + 1) + "free";
+    for (const std::string& n : {case_name, twin})
+        if (const auto it = cases.find(n); it != cases.end())
+            if (const auto v = it->second.get(metric)) return v;
+    return std::nullopt;
 }
 
 namespace {

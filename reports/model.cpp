@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "fit_file.hpp"
 #include "jet_model.hpp"
 
 namespace bb::report {
@@ -54,56 +55,11 @@ double model_alpha_dyn(const JetCoefficients& c, double n_fr, double sb_over_d, 
 }
 
 namespace {
-
-// Maps a section's coefficient names onto equation slots by matching its "published" values to
-// the paper's numbers; without "published", the keys are taken in order (a, b, c, ...).
-void map_section(const json::Value& sec, const std::vector<double>& paper,
-                 const std::vector<std::string>& slot_names, const std::string& equation,
-                 FitSummary& fs, std::vector<std::optional<double>>& slots, bool& complete) {
-    const json::Value* coeffs = sec.has("coefficients") ? &sec.at("coefficients") : nullptr;
-    const json::Value* errs = sec.has("std_errors") ? &sec.at("std_errors") : nullptr;
-    const json::Value* pub = sec.has("published") ? &sec.at("published") : nullptr;
-    if (sec.has("rms") && sec.at("rms").is_number())
-        fs.rms.push_back({equation, sec.at("rms").number()});
-    slots.assign(paper.size(), std::nullopt);
-    if (!coeffs || !coeffs->is_object()) {
-        complete = false;
-        return;
-    }
-    size_t order = 0;
-    for (const auto& [k, v] : coeffs->object()) {
-        FitCoefficient fc;
-        fc.equation = equation;
-        fc.name = k;
-        if (v.is_number()) fc.ours = v.number();
-        if (errs && errs->is_object() && errs->has(k) && errs->at(k).is_number())
-            fc.std_error = errs->at(k).number();
-        if (pub && pub->is_object() && pub->has(k) && pub->at(k).is_number())
-            fc.published = pub->at(k).number();
-        // Which slot?
-        int slot = -1;
-        bool flip = false;
-        if (fc.published) {
-            for (size_t i = 0; i < paper.size(); ++i) {
-                const double p = paper[i];
-                if (std::fabs(*fc.published - p) <= 1e-3 * std::fabs(p)) slot = int(i);
-                if (std::fabs(*fc.published + p) <= 1e-3 * std::fabs(p)) {
-                    slot = int(i);
-                    flip = true;
-                }
-            }
-        } else if (order < paper.size()) {
-            slot = int(order);
-        }
-        ++order;
-        if (slot >= 0 && fc.ours) slots[slot] = flip ? -*fc.ours : *fc.ours;
-        if (slot >= 0 && !fc.published) fc.published = paper[slot];
-        if (slot >= 0) fc.name += " (" + slot_names[slot] + ")";
-        fs.coefficients.push_back(fc);
-    }
-    for (const auto& s : slots) complete = complete && s.has_value();
+const char* equation_of(const std::string& section) {
+    return section == "psi_e"   ? "Eq. 19 (Psi_e)"
+           : section == "psi_m" ? "Eq. 20 (Psi_m)"
+                                : "Eq. 21 (alpha_0)";
 }
-
 }  // namespace
 
 FitSummary read_fit(const std::string& path) {
@@ -113,47 +69,37 @@ FitSummary read_fit(const std::string& path) {
         fs.note = "no fit output at " + path + " (run `bafflebench fit`)";
         return fs;
     }
-    json::Value v;
+    fit::FitFile f;
     try {
-        v = json::parse_file(path);
+        f = fit::read_fit_file(json::parse_file(path));
     } catch (const std::exception& e) {
         fs.note = std::string("fit output unreadable: ") + e.what();
         return fs;
     }
-    if (!v.is_object()) {
-        fs.note = "fit output is not a JSON object";
-        return fs;
-    }
+    const json::Value& v = f.body;
     fs.present = true;
-    fs.source = v.get("source", std::string());
-    JetCoefficients ours;
-    bool any = false;
-    std::vector<std::optional<double>> slots;
-    if (v.has("psi_e") && v.at("psi_e").is_object()) {
-        bool complete = true;
-        map_section(v.at("psi_e"), {0.116, 0.0281}, {"Eq. 19 constant", "Eq. 19 slope of S_B/d"},
-                    "Eq. 19 (Psi_e)", fs, slots, complete);
-        if (slots[0]) ours.e0 = *slots[0], any = true;
-        if (slots[1]) ours.e1 = *slots[1], any = true;
+    fs.source = f.source;
+    fs.cases_used = f.cases_used;
+    for (const auto& p : f.problems) fs.note += (fs.note.empty() ? "" : "; ") + p;
+    // Each coefficient by its name (fit_file.hpp), never by its value.
+    for (const auto& c : f.coefficients) {
+        FitCoefficient fc;
+        fc.equation = equation_of(c.section);
+        fc.name = c.name + " (" + c.meaning + ")";
+        fc.ours = c.value;
+        if (c.has_std_error) fc.std_error = c.std_error;
+        if (c.has_published) fc.published = c.published;
+        fs.coefficients.push_back(fc);
     }
-    if (v.has("psi_m") && v.at("psi_m").is_object()) {
-        bool complete = true;
-        map_section(v.at("psi_m"), {0.26, 0.0388, 0.11},
-                    {"Eq. 20 constant", "Eq. 20 slope of N_Fr", "Eq. 20 S_B/d factor"},
-                    "Eq. 20 (Psi_m)", fs, slots, complete);
-        if (slots[0]) ours.m0 = *slots[0], any = true;
-        if (slots[1]) ours.m1 = *slots[1], any = true;
-        if (slots[2]) ours.m2 = *slots[2], any = true;
+    for (const char* section : {"psi_e", "psi_m", "alpha0"})
+        if (v.has(section) && v.at(section).is_object() && v.at(section).has("rms") &&
+            v.at(section).at("rms").is_number())
+            fs.rms.push_back({equation_of(section), v.at(section).at("rms").number()});
+    if (!f.coefficients.empty()) {
+        const jet::Coefficients j = f.apply();
+        fs.ours = JetCoefficients{j.psi_e_a, j.psi_e_b,  j.psi_m_c, j.psi_m_d,
+                                  j.psi_m_k, j.alpha0_p, j.alpha0_q};
     }
-    if (v.has("alpha0") && v.at("alpha0").is_object()) {
-        bool complete = true;
-        // Exponent -1.9: a published +1.9 is read as alpha_0 = a N^-b and flipped.
-        map_section(v.at("alpha0"), {9.3, -1.9}, {"Eq. 21 factor", "Eq. 21 exponent"},
-                    "Eq. 21 (alpha_0)", fs, slots, complete);
-        if (slots[0]) ours.a0 = *slots[0], any = true;
-        if (slots[1]) ours.a1 = *slots[1], any = true;
-    }
-    if (any) fs.ours = ours;
     if (v.has("alpha0") && v.at("alpha0").is_object() && v.at("alpha0").has("points") &&
         v.at("alpha0").at("points").is_array()) {
         for (const auto& p : v.at("alpha0").at("points").array()) {

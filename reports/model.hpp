@@ -39,6 +39,7 @@ struct FitCoefficient {
 struct FitSummary {
     bool present = false;
     std::string path, source, note;
+    std::vector<std::string> cases_used;  // the cases the fit's points came from
     std::vector<FitCoefficient> coefficients;
     std::vector<std::pair<std::string, double>> rms;  // per section
     std::vector<std::pair<std::string, std::string>> assumptions;
@@ -51,7 +52,8 @@ struct FitSummary {
     std::optional<JetCoefficients> ours;
 };
 
-// Reads fit.json; every part is optional. A missing file gives present = false.
+// Reads fit.json through the typed reader (fitting/fit_file.hpp): each coefficient by its name;
+// every part is optional. A missing file gives present = false.
 FitSummary read_fit(const std::string& path);
 
 }  // namespace bb::report

@@ -7,9 +7,17 @@
 // "fail" (outside it), "not run" (the case file is missing, still a .part file, not complete,
 // lacks the quantity, or the claim's metric is not supported). Tolerances are used as written.
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+namespace bb::results {
+class File;
+}
+namespace bb::metrics {
+class CaseView;
+}
 
 namespace bb::report {
 
@@ -42,17 +50,31 @@ struct CaseSpec {
 const std::vector<CaseSpec>& catalog();
 std::optional<CaseSpec> parse_case(const std::string& name);
 
+class Folder;  // the results files of one folder, opened on demand (cases.cpp)
+
+// One case's results file as the report reads it (the typed reader of results_file.hpp).
 struct CaseData {
     std::string name, path;
-    // ok | missing | partial (.part only) | incomplete (complete != 1) | unreadable
+    // ok | missing | partial (.part only) | incomplete (complete != 1) | unreadable |
+    // old format (re-run) | wrong case (the file holds another case: renamed) | corrupt (its
+    // data do not match its checksum)
     std::string state = "missing";
     std::string detail;
-    std::map<std::string, double> summary;       // /summary attributes
-    std::map<std::string, double> root_numbers;  // numeric root attributes
+    std::map<std::string, double> summary;       // /summary: the case metrics the run stored
+    std::map<std::string, double> root_numbers;  // numeric run attributes
     std::map<std::string, std::string> root_strings;
+    std::shared_ptr<const results::File> file;  // the checked file (state ok)
     bool ok() const { return state == "ok"; }
-    // A finite summary value, or nullopt.
+    // A metric of THIS case by the registry (bafflebench metrics): the stored value, else the
+    // registry's reduction of the stored series; a pair metric (alpha_dyn_R1, psi_e, ...) with
+    // its twin read from the same folder. Aliases (claims.csv's names) are accepted; a key the
+    // registry does not know is looked up in /summary as stored. nullopt when not finite.
     std::optional<double> get(const std::string& key) const;
+    // The registry's view of this case: the file, or (for a CaseData made in memory, without
+    // a file) its `summary` as stored values. nullptr unless ok() and a catalog case.
+    const metrics::CaseView* view() const;
+    mutable std::shared_ptr<Folder> siblings;  // the folder's other files, for pair metrics
+    mutable std::shared_ptr<const metrics::CaseView> memory;
 };
 
 CaseData read_case(const std::string& results_dir, const std::string& name);

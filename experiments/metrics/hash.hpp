@@ -1,21 +1,38 @@
 #pragma once
-// FNV-1a 64-bit hash of a key string, as 16 hex digits: names cache and stale-result checks.
-// The full key is stored beside the hash, so a collision can never pass for a match.
+// FNV-1a 64-bit hash, as 16 hex digits: names cache files, keys stale-result checks and is the
+// results file's checksum. Where it stands for a key, the full key is stored beside the hash, so
+// a collision can never pass for a match.
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 
 namespace bb::exp {
 
-inline std::string hash_hex(const std::string& s) {
-    uint64_t h = 1469598103934665603ULL;
-    for (unsigned char c : s) {
-        h ^= c;
-        h *= 1099511628211ULL;
+class Fnv64 {
+  public:
+    void add(const void* data, size_t n) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (size_t i = 0; i < n; ++i) {
+            h_ ^= p[i];
+            h_ *= 1099511628211ULL;
+        }
     }
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-    return buf;
+    void add(const std::string& s) { add(s.data(), s.size()); }
+    std::string hex() const {
+        char buf[17];
+        std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
+        return buf;
+    }
+
+  private:
+    uint64_t h_ = 1469598103934665603ULL;
+};
+
+inline std::string hash_hex(const std::string& s) {
+    Fnv64 h;
+    h.add(s);
+    return h.hex();
 }
 
 }  // namespace bb::exp

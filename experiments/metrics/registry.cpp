@@ -64,7 +64,7 @@ double PairView::f(const std::string& metric) const {
 
 MemoryCase::MemoryCase(const exp::Case& c, const Series& series,
                        std::map<std::string, double> attrs, std::map<std::string, double> stored)
-    : c_(c), series_(series), attrs_(std::move(attrs)), stored_(std::move(stored)) {}
+    : EvaluatingCase(std::move(stored)), c_(c), series_(series), attrs_(std::move(attrs)) {}
 
 const std::vector<double>* MemoryCase::series(const std::string& name) const {
     const auto it = series_.find(name);
@@ -76,12 +76,12 @@ double MemoryCase::attr(const std::string& name) const {
     return it == attrs_.end() ? kNaN : it->second;
 }
 
-double MemoryCase::metric(const std::string& name) const {
+double EvaluatingCase::metric(const std::string& name) const {
     const Metric* m = find(name);
     if (!m || m->pair()) return kNaN;  // a case view answers case metrics only
     if (const auto it = stored_.find(m->name); it != stored_.end()) return it->second;
     if (const auto it = cache_.find(m->name); it != cache_.end()) return it->second;
-    if (!applies(m->scope, c_)) return kNaN;
+    if (!applies(m->scope, spec())) return kNaN;
     if (std::count(busy_.begin(), busy_.end(), m->name))
         throw std::logic_error("metric '" + m->name + "' depends on itself");
     busy_.push_back(m->name);
@@ -126,10 +126,13 @@ std::optional<double> value(const std::string& metric, const std::string& case_n
     if (m->pair()) {
         v = m->of_pair(LookupPair(lookup(stem + "-baffle"), lookup(stem + "-free")));
     } else {
-        const std::string home = m->home == Home::baffle ? stem + "-baffle"
-                                 : m->home == Home::free ? stem + "-free"
-                                                         : case_name;
-        if (const CaseView* c = lookup(home)) v = c->metric(m->name);
+        // A stem without variant names the baffle case first, then the free one.
+        std::vector<std::string> homes = {m->home == Home::baffle ? stem + "-baffle"
+                                          : m->home == Home::free ? stem + "-free"
+                                                                  : case_name};
+        if (m->home == Home::named && stem == case_name) homes = {stem + "-baffle", stem + "-free"};
+        for (const auto& h : homes)
+            if (const CaseView* c = lookup(h); c && !std::isfinite(v)) v = c->metric(m->name);
     }
     if (!std::isfinite(v)) return std::nullopt;
     return v;

@@ -107,23 +107,34 @@ class PairView {
     double f(const std::string& metric) const;  // NaN without the free case
 };
 
-// A CaseView over series in memory (a run, a test): metrics are computed on first use and kept;
-// `stored` values (a file's /summary) are taken as they are.
-class MemoryCase : public CaseView {
+// A CaseView that computes its metrics by the registry on first use and keeps them; `stored`
+// values (a results file's /summary) are taken as they are.
+class EvaluatingCase : public CaseView {
+  public:
+    double metric(const std::string& name) const final;
+
+  protected:
+    explicit EvaluatingCase(std::map<std::string, double> stored) : stored_(std::move(stored)) {}
+
+  private:
+    std::map<std::string, double> stored_;
+    mutable std::map<std::string, double> cache_;
+    mutable std::vector<std::string> busy_;  // cycle guard
+};
+
+// Series in memory (a run, a test).
+class MemoryCase : public EvaluatingCase {
   public:
     MemoryCase(const exp::Case& c, const Series& series, std::map<std::string, double> attrs,
                std::map<std::string, double> stored = {});
     const exp::Case& spec() const override { return c_; }
     const std::vector<double>* series(const std::string& name) const override;
     double attr(const std::string& name) const override;
-    double metric(const std::string& name) const override;
 
   private:
     const exp::Case& c_;
     const Series& series_;
-    std::map<std::string, double> attrs_, stored_;
-    mutable std::map<std::string, double> cache_;
-    mutable std::vector<std::string> busy_;  // cycle guard
+    std::map<std::string, double> attrs_;
 };
 
 // Every case metric of the registry that applies to the case, computed from `view`.

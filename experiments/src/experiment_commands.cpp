@@ -17,10 +17,10 @@
 #include "cli/checks.hpp"
 #include "flume.hpp"
 #include "io/error.hpp"
-#include "io/h5.hpp"
 #include "process.hpp"
 #include "reference_tables.hpp"
 #include "registry.hpp"
+#include "results_file.hpp"
 #include "run.hpp"
 #include "slurm.hpp"
 #include "tradeoff.hpp"
@@ -63,12 +63,8 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
 }
 
 double summary_value(const std::string& path, const char* key) {
-    try {
-        h5::File f = h5::File::open(path);
-        return f.open_group("summary").attr_double(key);
-    } catch (const UserError&) {
-        return std::nan("");
-    }
+    const results::Opened r = results::open(path);
+    return r.ok() ? r.file->metric(key) : std::nan("");
 }
 }  // namespace
 

@@ -1,4 +1,4 @@
-// Summary peaks and the results file (experiments/RESULTS_FORMAT.md).
+// Summary metrics (by the registry) and the results file of a run (written by results_file).
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,7 +13,9 @@
 #include "hash.hpp"
 #include "io/error.hpp"
 #include "io/h5.hpp"
+#include "paper.hpp"
 #include "registry.hpp"
+#include "results_file.hpp"
 #include "run.hpp"
 
 namespace bb::exp {
@@ -40,78 +42,46 @@ std::string now_utc() {
     return b;
 }
 
+namespace {
+// The definitions the paper leaves open, as this code fixes them (experiments/README.md, "Scene
+// choices"): recorded in every results file.
+std::string choices_json(const Fidelity& f) {
+    json::Object o{
+        {"m1_min_per_period", 10},
+        {"m1_length_diameters", paper::kM1LengthDiameters},
+        {"front_mass_share", paper::kFrontMassShare},
+        {"static_speed", flume::kStaticSpeed},
+        {"runup_percentile", 0.99},
+        {"runup_slab_diameters", 3},
+        {"runup_min_per_period", 10},
+        {"smoothing_points", paper::kSmoothPoints},
+        {"gate", "instant"},
+        {"rolling_friction", "type A"},
+        {"r2_layout", "staggered"},
+        {"periods", f.periods},
+        {"width_scaling", "forces and masses x 0.3 m / simulated width"},
+    };
+    return json::dump(o, -1);
+}
+}  // namespace
+
 void write_results(const std::string& path, const Case& c, const Fidelity& f, const RunRecord& r) {
-    h5::AtomicFile out(path);
-    h5::File& file = out.file();
-    file.attr("format_version", 1LL);
-    file.attr("case", c.name);
-    file.attr("family", c.family);
-    file.attr("diameter_mm", c.family == "mono" ? c.diameter_mm : metrics::kNaN);
-    file.attr("psd", c.psd);
-    file.attr("slope_deg", c.slope_deg);
-    file.attr("variant", c.variant);
-    file.attr("fidelity", f.name);
-    file.attr("fidelity_json", json::dump(f.to_json(), -1));
-    const std::string key = parameter_key(c, f);
-    file.attr("parameter_key", key);
-    file.attr("parameter_hash", hash_hex(key));
-    file.attr("git_revision", git_revision());
-    file.attr("created_utc", now_utc());
-    file.attr("machine", machine());
-    for (const auto& [k, v] : r.attrs_num) file.attr(k, v);
-    for (const auto& [k, v] : r.attrs_str) file.attr(k, v);
-    file.attr(
-        "choices",
-        "M1: x in [x_R1 - 4*delta, x_R1), delta = mass-weighted mean diameter, >= 10 particles "
-        "per 0.1 m period else NaN; h_f = 2*mean(z); N_Fr from max u_f and max h_f; h_f_fro: "
-        "2*mean(z) of the front-most 5% of the mass on the flume when the front reaches M1; "
-        "static force: baffle-contact particles slower than 0.1 m/s; run-up: 99th percentile "
-        "of particle tops within 3*delta upstream of a row's face (>= 10 particles per period); "
-        "smoothing: FFT filter, parabolic window, f_c = 1/(5*sample_interval); forces and "
-        "masses scaled to the paper's 0.3 m width; R2 staggered by half a period.");
-    h5::Group ts = file.create_group("timeseries");
-    for (const auto& [k, v] : r.series) {
-        const auto slash = k.find('/');
-        if (slash == std::string::npos) {
-            ts.write(k, v);
-        } else {
-            ts.create_group(k.substr(0, slash)).write(k.substr(slash + 1), v);
-        }
-    }
-    if (ts.exists("force")) {
-        h5::Group fg = ts.open_group("force");
-        fg.attr("static_ke_threshold", "particle speed < 0.1 m/s (kinetic energy < m*0.005 J/kg)");
-        fg.attr("smoothing", "5-point FFT filter (parabolic low-pass, f_c = 1/(5*dt_sample))");
-    }
-    if (ts.exists("runup"))
-        ts.open_group("runup").attr(
-            "definition", "99th percentile of z + r within 3 delta upstream of the row face");
-    if (ts.exists("energy") && r.attrs_num.count("E_0"))
-        ts.open_group("energy").attr("E_0", r.attrs_num.at("E_0"));
-    h5::Group sm = file.create_group("summary");
-    for (const auto& [k, v] : r.summary) sm.attr(k, v);
-    if (!r.snapshots.empty()) {
-        h5::Group pg = file.create_group("particles");
-        for (size_t k = 0; k < r.snapshots.size(); ++k) {
-            const auto& v = r.snapshots[k];
-            const size_t n = v.size() / 7;
-            std::vector<double> x(3 * n), u(3 * n), rad(n);
-            for (size_t i = 0; i < n; ++i) {
-                for (int d = 0; d < 3; ++d) {
-                    x[3 * i + d] = v[7 * i + d];
-                    u[3 * i + d] = v[7 * i + 3 + d];
-                }
-                rad[i] = v[7 * i + 6];
-            }
-            h5::Group g = pg.create_group(std::to_string(k));
-            g.attr("t", r.snapshot_t[k]);
-            g.write2d("position", x, n, 3);
-            g.write2d("velocity", u, n, 3);
-            g.write("radius", rad);
-        }
-    }
-    file.attr("complete", 1LL);
-    out.commit();
+    results::Result out;
+    out.case_name = c.name;
+    out.fidelity = f.name;
+    out.fidelity_json = json::dump(f.to_json(), -1);
+    out.parameter_key = parameter_key(c, f);
+    out.choices_json = choices_json(f);
+    out.numbers = r.attrs_num;
+    out.strings = r.attrs_str;
+    out.strings["git_revision"] = git_revision();
+    out.strings["created_utc"] = now_utc();
+    out.strings["machine"] = machine();
+    out.series = r.series;
+    out.summary = r.summary;
+    out.snapshot_t = r.snapshot_t;
+    out.snapshots = r.snapshots;
+    results::write(path, out);
     if (!r.snapshots.empty()) write_xdmf(path, r);
 }
 
@@ -155,14 +125,8 @@ void write_xdmf(const std::string& h5_path, const RunRecord& r) {
 }
 
 bool result_is_current(const std::string& path, const Case& c, const Fidelity& f) {
-    if (!std::filesystem::exists(path)) return false;
-    try {
-        h5::File file = h5::File::open(path);
-        return file.has_attr("complete") && file.attr_double("complete") == 1 &&
-               file.attr_string("parameter_key") == parameter_key(c, f);
-    } catch (const UserError&) {
-        return false;
-    }
+    const results::Opened r = results::open(path, c.name);
+    return r.ok() && r.file->header().parameter_key == parameter_key(c, f);
 }
 
 }  // namespace bb::exp

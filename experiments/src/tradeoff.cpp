@@ -11,7 +11,8 @@
 #include "bb/engine/materials.hpp"
 #include "flume.hpp"
 #include "io/error.hpp"
-#include "io/h5.hpp"
+#include "registry.hpp"
+#include "results_file.hpp"
 
 namespace bb::exp {
 
@@ -53,6 +54,12 @@ Ladders parse_ladders(const json::Value& doc, const std::string& source) {
     }
     L.reference = strings(doc.at("reference"), source + ": reference");
     L.metrics = strings(doc.at("metrics"), source + ": metrics");
+    for (const auto& m : L.metrics) {
+        const metrics::Metric* def = metrics::find(m);
+        if (!def || def->pair())
+            throw UserError(source + ": '" + m +
+                            "' is not a case metric of the registry (bafflebench metrics)");
+    }
     const json::Value& h = doc.at("headline_metrics");
     if (h.is_array())
         L.headline[""] = strings(h, source + ": headline_metrics");
@@ -175,16 +182,17 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
                                   {"profile", r.profile}};
         const std::string path = result_path(o.out_dir, c.name);
         if (result_is_current(path, c, f)) {
-            h5::File file = h5::File::open(path);
-            const h5::Group sm = file.open_group("summary");
-            for (const auto& m : L.metrics) g.values[m] = sm.has_attr(m) ? sm.attr_double(m) : kNaN;
-            const double pack =
-                file.has_attr("packing_time") ? file.attr_double("packing_time") : 0;
-            g.wall = file.attr_double("wall_time") - pack;
-            g.psteps = file.attr_double("particle_steps");
-            g.settings["dt_over_rayleigh"] = file.attr_double("dt_over_rayleigh");
-            g.settings["end_reason"] = file.attr_string("end_reason");
-            g.settings["wall_time_includes_packing"] = !file.has_attr("packing_time");
+            const results::Opened r = results::open(path, c.name);
+            const results::File& file = *r.file;
+            for (const auto& m : L.metrics) g.values[m] = file.metric(m);
+            const double pack = file.attr("packing_time");
+            g.wall = file.attr("wall_time") - (std::isfinite(pack) ? pack : 0);
+            g.psteps = file.attr("particle_steps");
+            g.settings["dt_over_rayleigh"] = file.attr("dt_over_rayleigh");
+            const auto& strings = file.header().strings;
+            g.settings["end_reason"] =
+                strings.count("end_reason") ? strings.at("end_reason") : std::string();
+            g.settings["wall_time_includes_packing"] = !std::isfinite(pack);
             g.status = "done";
         } else if (RunLock::held_elsewhere(path)) {
             g.status = "running";

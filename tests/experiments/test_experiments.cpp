@@ -8,7 +8,6 @@
 #include "fidelity.hpp"
 #include "flume.hpp"
 #include "io/error.hpp"
-#include "io/h5.hpp"
 #include "run.hpp"
 #include "smoothing.hpp"
 
@@ -89,47 +88,4 @@ TEST(Smoothing, ParabolicWindowAttenuatesBelowCutoffAndRemovesAbove) {
     for (size_t i = 0; i < n; ++i) EXPECT_NEAR(s[i], 0.96 * c(8, i), 1e-12);
     const auto r = fft_smooth(ramp, 5);
     for (size_t i = 0; i < n; ++i) EXPECT_NEAR(r[i], ramp[i], 1e-9 * ramp.back());
-}
-
-TEST(Results, WrittenAtomicallyAndStaleWhenParametersChange) {
-    const auto dir = std::filesystem::temp_directory_path() / "bb_test_results";
-    std::filesystem::remove_all(dir);
-    const Case& c = find_case("mono-d10-a35-baffle");
-    Fidelity f = load_fidelity("quick");
-    RunRecord r;
-    for (int i = 0; i < 50; ++i) {
-        r.series["t"].push_back(i * 1e-3);
-        r.series["force/R1_total"].push_back(100 * std::exp(-std::pow((i - 25) / 5.0, 2)));
-        r.series["force/R2_total"].push_back(40 * std::exp(-std::pow((i - 30) / 5.0, 2)));
-        r.series["force/R1_static"].push_back(10);
-        r.series["runup/R1"].push_back(0.01 * i);
-        r.series["runup/R2"].push_back(0.0);
-        for (const char* k :
-             {"m1/u_f", "m1/h_f", "m1/phi_f", "m1/x_front", "m1/h_front", "flux/momentum_in",
-              "flux/momentum_out", "flux/energy_in", "flux/energy_out"})
-            r.series[k].push_back(1.0);
-    }
-    summarise(c, f, r);
-    EXPECT_NEAR(r.summary["runup_R1_max"], 0.49, 1e-12);
-    // Smoothed peak, from the spectrum: exp(−((i−25)/5)²) has σ = 5/√2 samples, so its
-    // spectrum is a Gaussian of σ_k = n/(2πσ) = 2.25 bins (n = 50); the window keeps
-    // Σ G_k (1 − (k/k_c)²) / Σ G_k = 1 − σ_k²/k_c² of the peak with k_c = n/5 = 10 bins:
-    // 100 (1 − 0.0507) = 94.93 (the cut-off at 4.4 σ_k and the end line, e^−25, are negligible).
-    const double sk = 50 / (2 * M_PI * 5 / std::sqrt(2.0));
-    EXPECT_NEAR(r.summary["F_R1_peak"], 100 * (1 - sk * sk / 100), 0.01);
-    EXPECT_NEAR(r.summary["F_R1_peak_raw"], 100, 1e-9);
-    const std::string path = result_path(dir.string(), c.name);
-    write_results(path, c, f, r);
-    EXPECT_TRUE(std::filesystem::exists(path));
-    EXPECT_FALSE(std::filesystem::exists(path + ".part"));
-    EXPECT_TRUE(result_is_current(path, c, f));
-    f.dt_override = 2e-5;  // another time step: the result no longer answers this run
-    EXPECT_FALSE(result_is_current(path, c, f));
-    {
-        h5::AtomicFile partial(result_path(dir.string(), "mono-d10-a35-free"));
-        // destroyed without commit(): no file under the final name, no .part left behind
-    }
-    EXPECT_FALSE(std::filesystem::exists(result_path(dir.string(), "mono-d10-a35-free")));
-    EXPECT_FALSE(std::filesystem::exists(result_path(dir.string(), "mono-d10-a35-free") + ".part"));
-    std::filesystem::remove_all(dir);
 }

@@ -12,6 +12,7 @@
 
 #include "io/h5.hpp"
 #include "io/json.hpp"
+#include "results_file.hpp"
 
 namespace bbtest {
 
@@ -37,14 +38,12 @@ inline void write_root(bb::h5::File& f, const std::string& name, long long compl
     f.attr("wall_time", 12.5);
 }
 
-inline void write_series(bb::h5::File& f, bool baffle, bool bi) {
+inline bb::metrics::Series series(bool baffle, bool bi) {
     const int n = 200;
+    bb::metrics::Series out;
     std::vector<double> t(n), a(n), b(n), c(n), d(n);
     for (int i = 0; i < n; ++i) t[i] = 2.0 * i / (n - 1);
-    bb::h5::Group ts = f.create_group("timeseries");
-    ts.write("t", t);
-    bb::h5::Group e = ts.create_group("energy");
-    e.attr("E_0", 100.0);
+    out["t"] = t;
     for (int i = 0; i < n; ++i) {
         const double s = 1.0 - std::exp(-2.0 * t[i]);
         a[i] = 100.0 * (1 - s);
@@ -52,12 +51,11 @@ inline void write_series(bb::h5::File& f, bool baffle, bool bi) {
         c[i] = 12.0 * s;
         d[i] = 39.0 * s;
     }
-    e.write("E_p", a);
-    e.write("E_k", b);
-    e.write("E_d_pp", c);
-    e.write("E_d_pf", d);
-    if (!baffle) return;
-    bb::h5::Group fo = ts.create_group("force");
+    out["energy/E_p"] = a;
+    out["energy/E_k"] = b;
+    out["energy/E_d_pp"] = c;
+    out["energy/E_d_pf"] = d;
+    if (!baffle) return out;
     std::vector<double> tot(n), sm(n), st(n), dy(n);
     for (int i = 0; i < n; ++i) {
         sm[i] = 200.0 * std::exp(-std::pow((t[i] - 1.0) / 0.2, 2));
@@ -65,14 +63,15 @@ inline void write_series(bb::h5::File& f, bool baffle, bool bi) {
         st[i] = 0.2 * tot[i];
         dy[i] = 0.8 * tot[i];
     }
-    fo.write("R1_total", tot);
-    fo.write("R1_smoothed", sm);
-    fo.write("R1_static", st);
-    fo.write("R1_dynamic", dy);
+    out["force/R1_total"] = tot;
+    out["force/R1_smoothed"] = sm;
+    out["force/R1_static"] = st;
+    out["force/R1_dynamic"] = dy;
     if (bi) {
-        fo.write("R1_d8", st);
-        fo.write("R1_d16", dy);
+        out["force/R1_d8"] = st;
+        out["force/R1_d16"] = dy;
     }
+    return out;
 }
 
 inline void write_case(const fs::path& dir, const std::string& name,
@@ -84,12 +83,21 @@ inline void write_case(const fs::path& dir, const std::string& name,
         write_root(f, name, 0);
         return;
     }
-    bb::h5::AtomicFile af(path);
-    write_root(af.file(), name, complete);
-    bb::h5::Group s = af.file().create_group("summary");
-    for (const auto& [k, v] : summary) s.attr(k, v);
-    write_series(af.file(), name.find("-baffle") != std::string::npos, name.rfind("bi", 0) == 0);
-    af.commit();
+    if (complete != 1) {  // an unfinished run under the final name: not a valid results file
+        bb::h5::AtomicFile af(path);
+        write_root(af.file(), name, complete);
+        af.commit();
+        return;
+    }
+    // A finished run goes through the typed writer (experiments/metrics/results_file.hpp).
+    bb::results::Result r;
+    r.case_name = name;
+    r.fidelity = "quick";
+    r.strings = {{"git_revision", "abc1234-test"}, {"machine", "fixture-host, 2 cores"}};
+    r.numbers = {{"wall_time", 12.5}, {"E_0", 100.0}};
+    r.summary = summary;
+    r.series = series(name.find("-baffle") != std::string::npos, name.rfind("bi", 0) == 0);
+    bb::results::write(path, r);
 }
 
 inline void write_text(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }

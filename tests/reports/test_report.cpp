@@ -151,14 +151,14 @@ TEST(Report, FitSectionReadsOptionalParts) {
     bbtest::write_text(dir / "fit.json",
                        R"({"source":"fixture","psi_e":{"coefficients":{"a":0.12,"b":0.03},)"
                        R"("std_errors":{"a":0.01,"b":0.002},"published":{"a":0.116,"b":0.0281},)"
-                       R"("rms":0.02},"alpha0":{"coefficients":{"a":9.0,"b":1.8},)"
-                       R"("published":{"a":9.3,"b":1.9}}})");
+                       R"("rms":0.02},"alpha0":{"coefficients":{"p":9.0,"q":-1.8},)"
+                       R"("published":{"p":9.3,"q":-1.9}}})");
     auto fit = bb::report::read_fit((dir / "fit.json").string());
     ASSERT_TRUE(fit.present);
     ASSERT_TRUE(fit.ours.has_value());
     EXPECT_DOUBLE_EQ(fit.ours->e0, 0.12);
     EXPECT_DOUBLE_EQ(fit.ours->e1, 0.03);
-    EXPECT_DOUBLE_EQ(fit.ours->a1, -1.8);  // published +1.9 means N^-b
+    EXPECT_DOUBLE_EQ(fit.ours->a1, -1.8);  // by name (q), not by matching the paper's value
     EXPECT_DOUBLE_EQ(fit.ours->m0, 0.26);  // psi_m absent: published value kept
     EXPECT_EQ(fit.coefficients.size(), 4u);
     EXPECT_FALSE(bb::report::read_fit((dir / "none.json").string()).present);
