@@ -11,16 +11,18 @@
 # The jobs run a stand-in for bafflebench (records its arguments, OMP_NUM_THREADS and the array
 # task id), so the test takes seconds. Set BB_SLURM_IT_REAL=/path/to/bafflebench to run the two
 # smoke cases at the smoke fidelity with the real program instead (minutes).
-# Prints SKIP (and exits 0) when slurm-wlm or munge is not installed or when not run as root.
+# Prints SKIP and exits 77 (CTest's SKIP_RETURN_CODE for this test, so a skip reads "Skipped",
+# never "Passed") when slurm-wlm or munge is not installed or when not run as root.
 # BB_SLURM_IT_KEEP=1 keeps the temp dir.
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(dirname "$HERE")
 TEST_BIN=${1:-$ROOT/build-slurm/tests/test_experiments}
 
+SKIP_CODE=77
 skip() {
     echo "SKIP: $*"
-    exit 0
+    exit "$SKIP_CODE"
 }
 for p in slurmctld slurmd sbatch squeue scontrol sinfo; do
     command -v "$p" >/dev/null 2>&1 || skip "slurm-wlm is not installed ($p not on PATH; apt-get install -y slurm-wlm munge)"

@@ -33,7 +33,9 @@ add_test(NAME e2e_smoke COMMAND ${CMAKE_SOURCE_DIR}/scripts/e2e_smoke.sh $<TARGE
 set_tests_properties(e2e_smoke PROPERTIES LABELS "unit;e2e" TIMEOUT 600)
 
 # A real single-node Slurm (slurm-wlm + munge, started and stopped by the script) runs a job
-# array through the generated scripts; it prints SKIP when Slurm is not installed or not root.
+# array through the generated scripts; when Slurm is not installed or not root it prints SKIP and
+# exits 77, which CTest reports as "Skipped" (not "Passed").
 add_test(NAME slurm_integration COMMAND ${CMAKE_SOURCE_DIR}/scripts/slurm_integration_test.sh
          $<TARGET_FILE:test_experiments>)
-set_tests_properties(slurm_integration PROPERTIES LABELS "unit;integration" TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(slurm_integration PROPERTIES LABELS "unit;integration" TIMEOUT 300 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
