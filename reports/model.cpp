@@ -164,6 +164,18 @@ FitSummary read_fit(const std::string& path) {
                 fs.alpha_points.push_back({d, n, a, phi});
         }
     }
+    for (const char* section : {"psi_e", "psi_m", "alpha0"}) {
+        if (!v.has(section) || !v.at(section).is_object() || !v.at(section).has("points") ||
+            !v.at(section).at("points").is_array())
+            continue;
+        for (const auto& p : v.at(section).at("points").array()) {
+            if (!p.is_object()) continue;
+            FitSummary::Point pt{section, p.get("case", std::string()), {}};
+            for (const auto& [k, x] : p.object())
+                if (x.is_number()) pt.values[k] = x.number();
+            fs.points.push_back(std::move(pt));
+        }
+    }
     if (v.has("assumptions") && v.at("assumptions").is_object()) {
         for (const auto& [k, a] : v.at("assumptions").object())
             fs.assumptions.push_back({k, a.is_string() ? a.string() : json::dump(a, -1)});

@@ -2,6 +2,7 @@
 // What the report needs of the jet model (Eqs. 9, 18–21) to redraw Fig. 13, 15 and 16, and the
 // reading of the fit output (results/fit.json). The equations are fitting/jet_model.hpp's
 // (bb::jet); this header only adapts them (coefficient slots, NaN instead of throwing).
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,14 @@ struct FitSummary {
         double diameter_mm, froude, alpha_dyn, phi_f;
     };
     std::vector<AlphaPoint> alpha_points;
+    // Every point of the psi_e, psi_m and alpha0 sections as fit.json lists it: the section, the
+    // case it came from (`case`) and its numeric fields (e.g. sb_over_delta, psi_e; froude,
+    // alpha0_error, force_r1_N). The refit claims judge the claim's cases from these.
+    struct Point {
+        std::string section, case_name;
+        std::map<std::string, double> values;
+    };
+    std::vector<Point> points;
     // Our coefficients mapped onto the equations' slots, where the fit gives them.
     std::optional<JetCoefficients> ours;
 };

@@ -3,9 +3,16 @@
 // writes <out>/index.html (self-contained), <out>/report.md and <out>/diff.json.
 // It only reads files; it never runs a simulation.
 //
-// Status of a comparison row: "pass" (within the tolerance of tolerances.csv / claims.csv),
-// "fail" (outside it), "not run" (the case file is missing, still a .part file, not complete,
-// lacks the quantity, or the claim's metric is not supported). Tolerances are used as written.
+// Status of a comparison row (namespace `status` below):
+//   pass / fail   our simulations against a published number or stated criterion, within / outside
+//                 the band of tolerances.csv / claims.csv (used as written, never widened here);
+//   not run       a case the row needs has no complete results file (missing, .part, complete != 1,
+//                 unreadable), or the fit it needs was not made from our runs;
+//   no data       the cases ran but a quantity the row needs is absent or NaN;
+//   not judged    the claim gives nothing the report can judge (no criterion, an identity, a
+//                 metric not supported);
+//   holds / does not hold   a property of the analytical model alone (group "Model properties"),
+//                 never counted with the simulation groups.
 #include <map>
 #include <optional>
 #include <string>
@@ -70,17 +77,34 @@ struct Tolerance {
 Tolerance find_tolerance(const std::vector<std::map<std::string, std::string>>& tolerances,
                          const std::string& source, const std::string& quantity);
 
+namespace status {
+inline constexpr const char* kPass = "pass";
+inline constexpr const char* kFail = "fail";
+inline constexpr const char* kNotRun = "not run";
+inline constexpr const char* kNoData = "no data";
+inline constexpr const char* kNotJudged = "not judged";
+inline constexpr const char* kHolds = "holds";
+inline constexpr const char* kDoesNotHold = "does not hold";
+}  // namespace status
+
+// The group of the claims that are properties of the analytical model alone.
+inline constexpr const char* kModelGroup = "Model properties";
+
 struct Row {
     std::string source, key, case_name, status, unit, note;
     std::optional<double> published, ours, difference;
     std::string tolerance;                  // as shown ("10 % rel", "0.005 abs", "< 0.5", ...)
     std::optional<double> tolerance_value;  // the number in diff.json when there is one
-    std::string group;                      // summary group: "Table 3".."Table 8" or "Claims"
+    std::string tolerance_reason;  // why the band is what it is (the paper's words/rounding)
+    std::string group;             // summary group: "Table 3".."Table 8", "Claims" or kModelGroup
 };
 
 struct Counts {
-    int pass = 0, fail = 0, not_run = 0;
-    int total() const { return pass + fail + not_run; }
+    int pass = 0, fail = 0, not_run = 0, no_data = 0, not_judged = 0, holds = 0, does_not_hold = 0;
+    int total() const {
+        return pass + fail + not_run + no_data + not_judged + holds + does_not_hold;
+    }
+    // Throws std::logic_error for a word that is not one of namespace `status`.
     void add(const std::string& status);
 };
 
@@ -110,7 +134,7 @@ std::optional<double> case_metric(const std::string& metric, const std::string& 
 
 struct Outcome {
     std::map<std::string, Counts> per_group;
-    Counts overall;
+    Counts overall;  // the simulation groups (Tables 3-8, Claims); never kModelGroup
     std::vector<Row> rows;
     std::vector<std::string> summary_lines;  // the lines at the top of the report
     bool plots_available = false;

@@ -43,14 +43,49 @@ cat "$WORK/sweep2.log"
 "$BIN" report --results "$R" --out "$WORK/report" --no-plots >"$WORK/report.log" 2>&1 || fail "report failed"
 for f in index.html report.md diff.json; do [ -s "$WORK/report/$f" ] || fail "report did not write $f"; done
 "$PY" - "$WORK/report/diff.json" <<'PYEOF' || fail "diff.json check"
-import json, sys
+import json, math, sys
+from collections import Counter
 d = json.load(open(sys.argv[1]))
-rows = d["rows"]
-ran = [r for r in rows if r.get("case", "").startswith("mono-d10-a35") and r["status"] != "not run"]
-assert ran, "no row of the smoke cases was evaluated"
-assert all(r["status"] in ("pass", "fail", "not run") for r in rows)
-other = [r for r in rows if r.get("case") == "mono-d16-a45-baffle"]
+rows, summary = d["rows"], d["summary"]
+words = {"pass", "fail", "not run", "no data", "not judged", "holds", "does not hold"}
+bad = [(r["key"], r["status"]) for r in rows if r["status"] not in words]
+assert not bad, "unknown statuses: %s" % bad[:5]
+key = {"pass": "pass", "fail": "fail", "not run": "not_run", "no data": "no_data",
+       "not judged": "not_judged", "holds": "holds", "does not hold": "does_not_hold"}
+# The summary is the rows counted: per group, and overall over the simulation groups only.
+overall = Counter()
+for g in {r["group"] for r in rows}:
+    counted = Counter(key[r["status"]] for r in rows if r["group"] == g)
+    for k in key.values():
+        assert summary[g][k] == counted[k], (g, k, summary[g][k], counted[k])
+    if g != "Model properties":
+        overall.update(counted)
+for k in key.values():
+    assert summary["overall"][k] == overall[k], ("overall", k)
+assert summary["overall"]["total"] == sum(1 for r in rows if r["group"] != "Model properties")
+# Every table cell of the two smoke cases is judged on a finite value of ours.
+smoke = [r for r in rows if r["group"].startswith("Table") and r["case"].startswith("mono-d10-a35-")]
+assert len(smoke) == 10, "Tables 3, 4, 6, 7 hold 10 cells of 10 mm at 35 deg, got %d" % len(smoke)
+for r in smoke:
+    assert r["status"] in ("pass", "fail") and isinstance(r["ours"], float) and math.isfinite(r["ours"]), r
+# The claims on these two runs alone are judged (Fig. 2 energies, Fig. 9 times).
+two = [r for r in rows if r["group"] == "Claims" and set(r["case"].split()) <= {"mono-d10-a35-free", "mono-d10-a35-baffle"}]
+assert len(two) >= 10, "claims on the smoke cases: %d" % len(two)
+for r in two:
+    assert r["status"] in ("pass", "fail"), (r["key"], r["status"], r.get("note"))
+# A case that was not run reads not run; claims needing the whole study, or a refit of it, too.
+other = [r for r in rows if r["case"] == "mono-d16-a45-baffle"]
 assert other and all(r["status"] == "not run" for r in other), "a case that was not run must read not run"
-print("diff.json: %d rows, %d evaluated for the smoke cases" % (len(rows), len(ran)))
+by_key = {r["key"]: r for r in rows}
+for k in ("setup_case_count case_count", "fig5b_R2_over_R1 force_R2_over_R1_peak",
+          "eq19_refit_intercept eq19_refit_a", "eq21_refit_exponent eq21_refit_q"):
+    assert by_key[k]["status"] in ("not run", "no data"), (k, by_key[k]["status"])
+# No pass without a value of ours; model properties apart.
+assert all(r["ours"] is not None for r in rows if r["status"] == "pass")
+model = [r for r in rows if r["group"] == "Model properties"]
+assert len(model) == 2 and all(r["status"] == "holds" for r in model), model
+assert all(r["tolerance_reason"] for r in rows if r["group"] == "Claims"), "a claim without its band's reason"
+print("diff.json: %d rows; %d table cells and %d claims judged on the smoke cases; counts consistent"
+      % (len(rows), len(smoke), len(two)))
 PYEOF
 echo "e2e_smoke: OK"

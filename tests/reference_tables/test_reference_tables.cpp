@@ -424,8 +424,10 @@ TEST(Claims, SchemaAndBounds) {
         "published", "lower",  "upper",     "unit",  "tolerance_reason", "how_compared"};
     ASSERT_EQ(t.header, header);
     ASSERT_GT(t.size(), 0u);
+    // refit: our refit's 95 % interval around the published coefficient (reports/README.md);
+    // none: shown, never judged (the row's tolerance_reason says why).
     const std::set<std::string> comparisons = {"approx", "less_than", "greater_than", "range",
-                                               "trend"};
+                                               "trend",  "refit",     "none"};
     // snake_case; capitals are kept where they name a symbol (Ek, R2, NFr), as in the lead's ids.
     const std::regex id_re("[a-z][A-Za-z0-9]*(_[A-Za-z0-9]+)*");
     const std::regex metric_re("[A-Za-z0-9]+(_[A-Za-z0-9]+)*");

@@ -1,7 +1,9 @@
 // The report on a fixture results set: statuses in diff.json are as designed.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "fixture.hpp"
@@ -78,20 +80,40 @@ TEST(Report, TableStatusesAsDesigned) {
 TEST(Report, SummaryCountsAndRunConditions) {
     Fixture f("summary", false);
     const auto& s = f.diff.at("summary");
-    for (const char* g :
-         {"Table 3", "Table 4", "Table 5", "Table 6", "Table 7", "Table 8", "Claims", "overall"}) {
-        ASSERT_TRUE(s.has(g)) << g;
-        const auto& c = s.at(g);
-        EXPECT_EQ(c.at("pass").number() + c.at("fail").number() + c.at("not_run").number(),
-                  c.at("total").number());
+    // Expected counts by hand from fixture.hpp. Cases that ran: mono-d10-a35 and bi-psd3-a35
+    // (free + baffle); mono-d7-a25-free is complete = 0 and mono-d16-a45-baffle a .part: not run.
+    //  Table 3 (30 x 3): d10-a35 u_f_max, h_f_max pass (+0 %, +2 %), N_Fr fails (+50 %).
+    //  Table 4 (30 x 3): d10-a35 u_f_max, h_f_fro (0.023), N_Fr_prime (8.80) pass.
+    //  Table 5 (18 x 3): psd3-a35 u_f_max 3.81, h_f_max 0.06, N_Fr 5.47 pass.
+    //  Table 6 (30 x 2): R1 +5 % passes, R2 x2 fails.  Table 7: R1 0.260 passes, R2 x0.5 fails.
+    //  Table 8 (18 x 3): psd3-a35 R1, R2 F_peak and h_r pass.
+    //  Claims C1-C7: C1 fail, C2 C3 C6 C7 pass, C4 not run (case missing), C5 not judged.
+    struct Want {
+        const char* group;
+        int pass, fail, not_run, no_data, not_judged, total;
+    };
+    for (const Want& w :
+         {Want{"Table 3", 2, 1, 87, 0, 0, 90}, Want{"Table 4", 3, 0, 87, 0, 0, 90},
+          Want{"Table 5", 3, 0, 51, 0, 0, 54}, Want{"Table 6", 1, 1, 58, 0, 0, 60},
+          Want{"Table 7", 1, 1, 58, 0, 0, 60}, Want{"Table 8", 3, 0, 51, 0, 0, 54},
+          Want{"Claims", 4, 1, 1, 0, 1, 7}, Want{"overall", 17, 4, 393, 0, 1, 415}}) {
+        ASSERT_TRUE(s.has(w.group)) << w.group;
+        const auto& c = s.at(w.group);
+        EXPECT_EQ(c.at("pass").number(), w.pass) << w.group;
+        EXPECT_EQ(c.at("fail").number(), w.fail) << w.group;
+        EXPECT_EQ(c.at("not_run").number(), w.not_run) << w.group;
+        EXPECT_EQ(c.at("no_data").number(), w.no_data) << w.group;
+        EXPECT_EQ(c.at("not_judged").number(), w.not_judged) << w.group;
+        EXPECT_EQ(c.at("total").number(), w.total) << w.group;
     }
-    EXPECT_EQ(s.at("Table 3").at("total").number(), 90);
-    EXPECT_EQ(s.at("Table 3").at("pass").number(), 2);
-    EXPECT_EQ(s.at("Table 3").at("fail").number(), 1);
-    EXPECT_EQ(s.at("Table 6").at("pass").number(), 1);
-    EXPECT_EQ(s.at("Table 6").at("fail").number(), 1);
-    EXPECT_EQ(s.at("Table 8").at("pass").number(), 3);
-    EXPECT_EQ(s.at("Table 8").at("fail").number(), 0);
+    // The summary counts are the rows' statuses, counted again here.
+    std::map<std::string, int> by_status;
+    for (const auto& r : f.diff.at("rows").array()) ++by_status[r.at("status").string()];
+    EXPECT_EQ(by_status["pass"], 17);
+    EXPECT_EQ(by_status["fail"], 4);
+    EXPECT_EQ(by_status["not run"], 393);
+    EXPECT_EQ(by_status["not judged"], 1);
+    EXPECT_EQ(f.diff.at("rows").array().size(), 415u);
     // The top-level layout of diff.json is exactly summary + rows + tradeoff (none here).
     EXPECT_EQ(f.diff.object().size(), 3u);
     EXPECT_EQ(f.diff.at("tradeoff").at("source").string(), "none");
@@ -117,8 +139,8 @@ TEST(Report, ClaimStatuses) {
     EXPECT_EQ(f.status("C1 R2_over_R1_force"), "fail");
     EXPECT_EQ(f.status("C2 E_d_pb_final_frac"), "pass");
     EXPECT_EQ(f.status("C3 E_d_pb_final_frac"), "pass");
-    EXPECT_EQ(f.status("C4 E_k_max_frac"), "not run");  // case missing
-    EXPECT_EQ(f.status("C5 impulse_R1"), "not run");    // metric not supported
+    EXPECT_EQ(f.status("C4 E_k_max_frac"), "not run");   // case missing
+    EXPECT_EQ(f.status("C5 impulse_R1"), "not judged");  // metric not supported
     EXPECT_EQ(f.status("C6 E_k_max_frac"), "pass");
     EXPECT_EQ(f.status("C7 F_R1_peak vs N_Fr"), "pass");
     EXPECT_NEAR(f.row("C1 R2_over_R1_force").at("ours").number(), 2 * 86.27 / (1.05 * 213.80),
@@ -179,8 +201,8 @@ namespace {
 // project) on the same fixture: the designed factors fall on the same side of those tolerances.
 TEST(Report, ProjectReferenceTablesOnFixture) {
     const bbtest::fs::path ref = bbtest::fs::path(BB_SOURCE_DIR) / "reference_tables";
-    if (!bbtest::fs::exists(ref / "claims.csv") || !bbtest::fs::exists(ref / "tolerances.csv"))
-        GTEST_SKIP() << "reference_tables/claims.csv or tolerances.csv not written yet";
+    ASSERT_TRUE(bbtest::fs::exists(ref / "claims.csv") &&
+                bbtest::fs::exists(ref / "tolerances.csv"));
     auto root = bbtest::fresh_dir("projref");
     bbtest::make_results(root / "results", true);
     bb::report::Options o;
@@ -198,13 +220,81 @@ TEST(Report, ProjectReferenceTablesOnFixture) {
     EXPECT_EQ(st["mono-d10-a35 N_Fr"], "fail");
     EXPECT_EQ(st["mono-d10-a35 h_f_max"], "pass");  // +2 % within 4 %
     EXPECT_EQ(st["mono-d7-a25 u_f_max"], "not run");
-    if (st.count("fig2_free_Ek_peak energy_Ek_peak_frac")) {
-        EXPECT_EQ(st["fig2_free_Ek_peak energy_Ek_peak_frac"], "pass");  // 0.29 in [0.25, 0.35]
+    // A case that ran with an empty /summary: no data, not "not run".
+    EXPECT_EQ(st["bi-psd5-a45 R1 F_peak"], "no data");
+    EXPECT_EQ(st["fig2_free_Ek_peak energy_Ek_peak_frac"], "pass");      // 0.29 in [0.25, 0.35]
+    EXPECT_EQ(st["fig5b_R2_over_R1 force_R2_over_R1_peak"], "not run");  // needs 30 baffle cases
+    EXPECT_EQ(st["setup_case_count case_count"], "not run");             // 7 of 96 ran
+    EXPECT_EQ(st["eq19_refit_intercept eq19_refit_a"], "not run");       // no fit.json
+    EXPECT_EQ(st["table4_Nfr_prime_gt_Nfr N_Fr_prime_over_N_Fr"], "not judged");
+    EXPECT_EQ(st["fig11_kappa_sensitivity model_kappa_sensitivity"], "holds");
+    const std::set<std::string> words = {"pass",       "fail",  "not run",      "no data",
+                                         "not judged", "holds", "does not hold"};
+    for (const auto& [k, s] : st) EXPECT_TRUE(words.count(s)) << k << ": " << s;
+}
+
+// A report a reader trusts has no pass that no run earned: on an empty results folder, and on a
+// folder holding only a fit.json (as `fit --source published` writes it, or one with only Psi_e),
+// every row of the project's own tables and claims is something other than a pass.
+TEST(Report, NoRunsNoPasses) {
+    const bbtest::fs::path ref = bbtest::fs::path(BB_SOURCE_DIR) / "reference_tables";
+    auto root = bbtest::fresh_dir("nopass");
+    const std::vector<std::pair<std::string, std::string>> folders = {
+        {"empty", ""},
+        {"psi_e_only",
+         R"({"source":"results","psi_e":{"coefficients":{"a":0.116,"b":0.0281},)"
+         R"("std_errors":{"a":0.001,"b":0.0001},"published":{"a":0.116,"b":0.0281}}})"},
+        {"published_fit",
+         R"({"source":"published","psi_e":{"coefficients":{"a":0.116,)"
+         R"("b":0.0281},"published":{"a":0.116,"b":0.0281}},"alpha0":)"
+         R"({"coefficients":{"p":9.3,"q":-1.9},"published":{"p":9.3,"q":-1.9}}})"}};
+    for (const auto& [name, fit] : folders) {
+        const auto res = root / name;
+        bbtest::fs::create_directories(res);
+        if (!fit.empty()) bbtest::write_text(res / "fit.json", fit);
+        bb::report::Options o;
+        o.results_dir = res.string();
+        o.out_dir = (root / ("out_" + name)).string();
+        o.reference_dir = ref.string();
+        o.plots = false;
+        o.committed_tradeoff_dir = (root / "none").string();
+        const auto out = bb::report::run(o);
+        EXPECT_EQ(out.overall.pass, 0) << name;
+        EXPECT_EQ(out.overall.fail, 0) << name;
+        for (const auto& r : out.rows) EXPECT_NE(r.status, "pass") << name << ": " << r.key;
+        // The model's own properties are shown apart and never counted with the simulations.
+        ASSERT_TRUE(out.per_group.count(bb::report::kModelGroup));
+        const auto& m = out.per_group.at(bb::report::kModelGroup);
+        EXPECT_EQ(m.holds, 2) << name;
+        int simulated_rows = 0;
+        for (const auto& r : out.rows) simulated_rows += r.group != bb::report::kModelGroup;
+        EXPECT_EQ(out.overall.total(), simulated_rows);
+        EXPECT_EQ(out.overall.holds, 0);
     }
-    if (st.count("fig5b_R2_over_R1 force_R2_over_R1_peak")) {  // needs all 30 mono baffle cases
-        EXPECT_EQ(st["fig5b_R2_over_R1 force_R2_over_R1_peak"], "not run");
-    }
-    for (const auto& [k, s] : st) EXPECT_TRUE(s == "pass" || s == "fail" || s == "not run") << k;
+}
+
+// A summary value written as NaN reads as no data in the table and in the claims that use it.
+TEST(Report, NaNSummaryValueIsNoData) {
+    auto root = bbtest::fresh_dir("nan");
+    auto ref = bbtest::make_reference(root);
+    bbtest::make_results(root / "results");
+    bbtest::write_case(
+        root / "results", "mono-d8-a30-free",
+        {{"u_f_max", NAN}, {"h_f_max", 0.042}, {"N_Fr", NAN}, {"E_k_max_frac", NAN}});
+    bb::report::Options o;
+    o.results_dir = (root / "results").string();
+    o.out_dir = (root / "out").string();
+    o.reference_dir = ref.string();
+    o.plots = false;
+    o.committed_tradeoff_dir = (root / "none").string();
+    bb::report::run(o);
+    auto diff = bb::json::parse_file((root / "out" / "diff.json").string());
+    std::map<std::string, bb::json::Value> rows;
+    for (const auto& r : diff.at("rows").array()) rows[r.at("key").string()] = r;
+    EXPECT_EQ(rows.at("mono-d8-a30 u_f_max").at("status").string(), "no data");
+    EXPECT_TRUE(rows.at("mono-d8-a30 u_f_max").at("ours").is_null());
+    EXPECT_EQ(rows.at("mono-d8-a30 h_f_max").at("status").string(), "pass");  // 0.042 = Table 3
+    EXPECT_EQ(rows.at("C4 E_k_max_frac").at("status").string(), "no data");
 }
 
 TEST(Report, FitJsonAsWrittenByFitting) {

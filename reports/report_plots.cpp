@@ -1,0 +1,298 @@
+// The report's figures: plot_data.json (what the C++ side computes: published table points, the
+// jet model through fitting/jet_model.hpp, our summary values, the trade study), then plots.py,
+// then its manifest.
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "io/json.hpp"
+#include "reference_tables.hpp"
+#include "report_internal.hpp"
+
+#ifndef BB_REPORTS_DIR
+#define BB_REPORTS_DIR "reports"
+#endif
+
+namespace bb::report::detail {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string shell_quote(const std::string& s) {
+    std::string o = "'";
+    for (char c : s) {
+        if (c == '\'')
+            o += "'\\''";
+        else
+            o += c;
+    }
+    return o + "'";
+}
+
+std::string read_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::string python_interpreter(const Options& o) {
+    if (!o.python.empty()) return o.python;
+    if (const char* e = std::getenv("BB_PYTHON"); e && *e) return e;
+    if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";
+    return "python3";
+}
+
+std::string plots_script(const Options& o) {
+    if (!o.plots_script.empty()) return o.plots_script;
+    if (const char* e = std::getenv("BB_PLOTS_SCRIPT"); e && *e) return e;
+    return std::string(BB_REPORTS_DIR) + "/plots.py";
+}
+
+// The published cells of Tables 3-8 with a lookup by case.
+struct Published {
+    std::vector<ref::Row> rows;
+    explicit Published(const std::string& ref_dir) {
+        for (size_t i = 2; i < ref::table_files().size(); ++i)
+            if (fs::exists(fs::path(ref_dir) / ref::table_files()[i])) {
+                auto r = ref::load(ref::table_files()[i], ref_dir);
+                rows.insert(rows.end(), r.begin(), r.end());
+            }
+    }
+    std::optional<double> at(const std::string& src, const std::string& q, const CaseSpec& s,
+                             const std::string& row = "") const {
+        for (const auto& r : rows) {
+            if (r.source != src || r.quantity != q || r.row != row) continue;
+            if (s.family == "mono" && std::fabs(r.diameter_mm - s.diameter_mm) > 1e-9) continue;
+            if (s.family == "bi" && r.psd != s.psd) continue;
+            if (std::fabs(r.slope_deg - s.slope_deg) > 1e-9) continue;
+            return r.value;
+        }
+        return std::nullopt;
+    }
+};
+
+struct Figures {
+    json::Array fig5, fig13a, fig13b, fig15, fig16;
+};
+
+std::optional<double> summary_of(const Inputs& in, const std::string& n, const char* k) {
+    auto it = in.cases.find(n);
+    if (it == in.cases.end() || !it->second.ok()) return std::nullopt;
+    return it->second.get(k);
+}
+
+// A measured point with the model beside it (mono: Eq. 18, or Eq. 9 with and without alpha_0).
+void add_point(const Inputs& in, const json::Object& base, const std::string& who,
+               std::optional<double> n, std::optional<double> measured, double sbd,
+               json::Array& into, bool alpha) {
+    if (!n || !measured) return;
+    const JetCoefficients pub;
+    json::Object o = base;
+    o["who"] = who;
+    o["N_Fr"] = *n;
+    o["measured"] = *measured;
+    if (std::isfinite(sbd)) {
+        if (alpha) {
+            o["model_published_a0"] = model_alpha_dyn(pub, *n, sbd, true);
+            o["model_published_no_a0"] = model_alpha_dyn(pub, *n, sbd, false);
+            if (in.fit.ours) o["model_ours"] = model_alpha_dyn(*in.fit.ours, *n, sbd, true);
+        } else {
+            o["model_published"] = model_hr_over_hf(pub, *n, sbd);
+            if (in.fit.ours) o["model_ours"] = model_hr_over_hf(*in.fit.ours, *n, sbd);
+        }
+    }
+    into.push_back(o);
+}
+
+// Fig. 5: R1 and R2 peaks against N_Fr, published (Tables 3, 6) and ours.
+void add_fig5(const Inputs& in, const Published& pub, const CaseSpec& s, const json::Object& base,
+              json::Array& fig5) {
+    const auto pn = pub.at("Table 3", "N_Fr", s);
+    for (const char* r : {"R1", "R2"}) {
+        const auto pf = pub.at("Table 6", "F_peak", s, r);
+        const auto on = summary_of(in, s.stem() + "-free", "N_Fr");
+        const auto of =
+            summary_of(in, s.name(), r == std::string("R1") ? "F_R1_peak" : "F_R2_peak");
+        for (const auto& [who, n, f] :
+             {std::tuple{"published", pn, pf}, std::tuple{"ours", on, of}})
+            if (n && f) {
+                json::Object o = base;
+                o["who"] = who;
+                o["row"] = r;
+                o["N_Fr"] = *n;
+                o["F"] = *f;
+                fig5.push_back(o);
+            }
+    }
+}
+
+// The points of one baffle case in Figs. 5, 13, 15 and 16.
+void add_case(const Inputs& in, const Published& pub, const CaseSpec& s, Figures& f) {
+    const std::string b = s.name(), fr = s.stem() + "-free";
+    const bool mono = s.family == "mono";
+    const double sbd = mono ? kSlitWidth / (s.diameter_mm * 1e-3) : NAN;
+    const std::string t_free = mono ? "Table 3" : "Table 5";
+    const json::Object base{{"case", b},
+                            {"family", s.family},
+                            {"slope", s.slope_deg},
+                            {"d", mono ? json::Value(s.diameter_mm) : json::Value(nullptr)},
+                            {"psd", s.psd}};
+    const auto pn = pub.at(t_free, "N_Fr", s), ph = pub.at(t_free, "h_f_max", s);
+    const auto prun = pub.at(mono ? "Table 7" : "Table 8", "h_r_peak", s, "R1");
+    const auto on = summary_of(in, fr, "N_Fr");
+    auto& a13 = mono ? f.fig13a : f.fig15;
+    if (pn && ph && prun) add_point(in, base, "published", pn, *prun / *ph, sbd, a13, false);
+    add_point(in, base, "ours", on, case_metric("runup_ratio_R1", b, in.cases), sbd, a13, false);
+    if (!mono) {
+        auto a = case_metric("alpha_dyn_R1", b, in.cases);
+        if (a && on) {
+            json::Object o = base;
+            o["who"] = "ours";
+            o["N_Fr"] = *on;
+            o["alpha"] = *a;
+            f.fig15.push_back(o);
+        }
+        return;
+    }
+    add_fig5(in, pub, s, base, f.fig5);
+    add_point(in, base, "ours", on, case_metric("alpha_dyn_R1", b, in.cases), sbd, f.fig13b, true);
+    const auto pnp = pub.at("Table 4", "N_Fr_prime", s), phf = pub.at("Table 4", "h_f_fro", s);
+    if (pnp && phf && prun)
+        add_point(in, base, "published", pnp, *prun / *phf, sbd, f.fig16, false);
+    add_point(in, base, "ours", summary_of(in, fr, "N_Fr_prime"),
+              case_metric("runup_ratio_R1_fro", b, in.cases), sbd, f.fig16, false);
+}
+
+// Fig. 13b published points: the fit of the published tables measures alpha_dyn with an assumed
+// phi_f (the paper prints none); shown only when fit.json was fitted to them.
+void add_fig13b_published(const Inputs& in, json::Array& fig13b) {
+    if (in.fit.source != "published") return;
+    const JetCoefficients pub;
+    for (const auto& p : in.fit.alpha_points) {
+        const double sbd = kSlitWidth / (p.diameter_mm * 1e-3);
+        json::Object o;
+        o["who"] = "published";
+        o["d"] = p.diameter_mm;
+        o["N_Fr"] = p.froude;
+        o["measured"] = p.alpha_dyn;
+        o["phi_f"] = p.phi_f;
+        o["model_published_a0"] = model_alpha_dyn(pub, p.froude, sbd, true);
+        o["model_published_no_a0"] = model_alpha_dyn(pub, p.froude, sbd, false);
+        if (in.fit.ours) o["model_ours"] = model_alpha_dyn(*in.fit.ours, p.froude, sbd, true);
+        fig13b.emplace_back(std::move(o));
+    }
+}
+
+// Fig. 15 model lines for 8, 12 and 16 mm.
+json::Array fig15_curves() {
+    const JetCoefficients pub;
+    json::Array curves;
+    for (double d : {8.0, 12.0, 16.0}) {
+        json::Array pts;
+        for (double n = 3.5; n <= 8.01; n += 0.1) {
+            const double sbd = kSlitWidth / (d * 1e-3);
+            pts.push_back(
+                json::Array{n, model_hr_over_hf(pub, n, sbd), model_alpha_dyn(pub, n, sbd, true)});
+        }
+        curves.push_back(json::Object{{"d", d}, {"points", pts}});
+    }
+    return curves;
+}
+
+// Data for the figures that need the model or the published tables; plots.py draws them and
+// reads the time series from the HDF5 files it is given.
+json::Value plot_data(const Inputs& in) {
+    json::Object pd, files;
+    for (const auto& [n, c] : in.cases)
+        if (c.ok()) files[n] = fs::absolute(c.path).string();
+    pd["files"] = files;
+    const Published pub(in.ref_dir);
+    Figures f;
+    for (const auto& s : catalog())
+        if (s.variant == "baffle") add_case(in, pub, s, f);
+    add_fig13b_published(in, f.fig13b);
+    pd["fig5"] = f.fig5;
+    pd["fig13a"] = f.fig13a;
+    pd["fig13b"] = f.fig13b;
+    pd["fig15"] = f.fig15;
+    pd["fig15_curves"] = fig15_curves();
+    pd["fig16"] = f.fig16;
+    pd["have_fit"] = in.fit.ours.has_value();
+    pd["fit_source"] = in.fit.source;
+    pd["tradeoff"] = tradeoff_plot_data(in.trade);
+    return pd;
+}
+
+// plots.py names a case's Pareto plot tradeoff-<case>.
+constexpr const char* kTradePlotPrefix = "tradeoff-";
+
+// The manifest plots.py wrote: the paper's figures, and the Pareto plots by case.
+void read_manifest(const fs::path& plots_dir, PlotSet& set) {
+    const json::Value listing = json::parse_file((plots_dir / "manifest.json").string());
+    for (const auto& p : listing.array()) {
+        Plot pl;
+        pl.id = p.get("id", std::string());
+        pl.title = p.get("title", std::string());
+        pl.file = p.get("file", std::string());
+        pl.reason = p.get("reason", std::string());
+        pl.ok = !pl.file.empty() && fs::exists(plots_dir / pl.file) &&
+                read_bytes((plots_dir / pl.file).string()).rfind("\x89PNG", 0) == 0;
+        if (!pl.ok && pl.reason.empty()) pl.reason = "image not written";
+        if (pl.id.rfind(kTradePlotPrefix, 0) == 0) {
+            // Drawn in the trade-study section, not among the paper's figures.
+            TradeFigure& tf = set.trade_figures[pl.id.substr(std::string(kTradePlotPrefix).size())];
+            tf.ok = pl.ok;
+            tf.path = (plots_dir / pl.file).string();
+            tf.file = pl.file;
+            tf.reason = pl.reason;
+            continue;
+        }
+        set.plots.push_back(pl);
+    }
+}
+
+}  // namespace
+
+std::string image_bytes(const std::string& path) { return read_bytes(path); }
+
+PlotSet make_plots(const Options& opt, const Inputs& in, const fs::path& plots_dir) {
+    PlotSet set;
+    if (!opt.plots) {
+        set.message = "plots not requested";
+        return set;
+    }
+    fs::create_directories(plots_dir);
+    for (const auto& e : fs::directory_iterator(plots_dir))
+        if (e.path().extension() == ".png" || e.path().filename() == "manifest.json")
+            fs::remove(e.path());
+    const std::string data_path = (plots_dir / "plot_data.json").string();
+    json::write_file(data_path, plot_data(in));
+    const std::string py = python_interpreter(opt), script = plots_script(opt);
+    const std::string log = (plots_dir / "plots.log").string();
+    const std::string probe =
+        shell_quote(py) + " -c 'import matplotlib, h5py' > " + shell_quote(log) + " 2>&1";
+    if (!fs::exists(script)) {
+        set.message = "plots unavailable: script " + script + " not found";
+    } else if (std::system(probe.c_str()) != 0) {
+        set.message = "plots unavailable: " + py +
+                      " cannot import matplotlib and h5py (set BB_PYTHON); tables only";
+    } else {
+        const std::string cmd =
+            shell_quote(py) + " " + shell_quote(script) + " --data " + shell_quote(data_path) +
+            " --out " + shell_quote(plots_dir.string()) + " > " + shell_quote(log) + " 2>&1";
+        if (std::system(cmd.c_str()) != 0)
+            set.message = "plots unavailable: plots.py failed (see " + log + ")";
+    }
+    if (set.message.empty() && fs::exists(plots_dir / "manifest.json")) {
+        set.available = true;
+        read_manifest(plots_dir, set);
+    } else if (set.message.empty()) {
+        set.message = "plots unavailable: plots.py wrote no manifest";
+    }
+    return set;
+}
+
+}  // namespace bb::report::detail

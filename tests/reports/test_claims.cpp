@@ -1,0 +1,240 @@
+// Every named claim metric of reports/claim_metrics.cpp, judged on in-memory cases whose values
+// are chosen so that the expected number follows from a hand computation written here (closed
+// forms of the paper's equations, typed out again, never the code under test), and the paths
+// that must never pass: a case not run, a quantity NaN, a fit not made from our runs.
+#include "claims_fixture.hpp"
+
+namespace {
+
+using namespace bbclaims;
+
+// ---- statistics -------------------------------------------------------------------------------
+
+TEST(ClaimStatistics, LineFitAgainstAHandComputation) {
+    // x = 0..3, y = 1, 3, 2, 4: Sxx = 5, Sxy = 4, Syy = 5 -> b = 0.8, a = 2.5 - 0.8 * 1.5 = 1.3;
+    // residuals -0.3, 0.9, -0.9, 0.3 -> SSR 1.8, s^2 = 0.9; se_b = sqrt(0.9/5),
+    // se_a = sqrt(0.9 (1/4 + 1.5^2/5)) = sqrt(0.63); R^2 = 16/25.
+    const auto f = bb::report::fit_line({0, 1, 2, 3}, {1, 3, 2, 4});
+    EXPECT_NEAR(f.b, 0.8, 1e-12);
+    EXPECT_NEAR(f.a, 1.3, 1e-12);
+    EXPECT_NEAR(f.se_b, std::sqrt(0.18), 1e-12);
+    EXPECT_NEAR(f.se_a, std::sqrt(0.63), 1e-12);
+    EXPECT_NEAR(f.r2, 0.64, 1e-12);
+    EXPECT_EQ(f.dof, 2);
+    EXPECT_TRUE(std::isnan(bb::report::fit_line({1, 1, 1}, {1, 2, 3}).b));  // no spread in x
+}
+
+TEST(ClaimStatistics, StudentQuantilesAndRankCorrelations) {
+    // Standard-table values of t_0.975.
+    EXPECT_DOUBLE_EQ(bb::report::student_t95(1), 12.706);
+    EXPECT_DOUBLE_EQ(bb::report::student_t95(4), 2.776);
+    EXPECT_DOUBLE_EQ(bb::report::student_t95(28), 2.048);
+    EXPECT_NEAR(bb::report::student_t95(60), 2.000, 0.002);  // table value 2.000
+    EXPECT_TRUE(std::isnan(bb::report::student_t95(0)));
+    // One adjacent swap among six: rho = 1 - 6 * 2 / (6 * 35) = 0.942857.
+    EXPECT_NEAR(bb::report::spearman({1, 2, 3, 4, 5, 6}, {1, 2, 3, 4, 6, 5}), 1 - 12.0 / 210,
+                1e-12);
+    // Kendall tau-a: pairs (1,2) c, (1,3) c, (2,3) d -> (2 - 1) / 3.
+    EXPECT_NEAR(bb::report::kendall_tau({1, 2, 3}, {1, 3, 2}), 1.0 / 3, 1e-12);
+    EXPECT_TRUE(std::isnan(bb::report::spearman({1, 2, 3}, {5, 5, 5})));
+}
+
+// ---- properties of the model alone ------------------------------------------------------------
+
+TEST(ClaimMetrics, ModelPropertiesHoldInTheirOwnGroup) {
+    const Cases none;
+    const Row k = judge({"model", "model_kappa_sensitivity", "trend"}, none);
+    EXPECT_EQ(k.status, st::kHolds);
+    EXPECT_EQ(k.group, bb::report::kModelGroup);
+    EXPECT_DOUBLE_EQ(*k.ours, 0.0);  // Eq. 9 has no kappa_o at gamma_r = 0
+    // Fig. 12 caption inputs (Psi_e 0.3, Psi_u 0.5, kappa_f = kappa_o = 1, B 0.7):
+    // (h_r/h_f)^2 = (1 + 0.7 (N^2 + 2)) / 0.35; over gamma_r in [0, 1] alpha_dyn spans
+    // 0.7 (h_r/h_f)^2 / (2 N^2) = (2.4 + 0.7 N^2) / N^2.
+    const Row g = judge({"model", "model_gamma_r_sensitivity", "trend"}, none);
+    EXPECT_EQ(g.status, st::kHolds);
+    EXPECT_EQ(g.group, bb::report::kModelGroup);
+    EXPECT_NEAR(*g.ours, ((2.4 + 0.7 * 9) / 9) / ((2.4 + 0.7 * 36) / 36), 1e-9);
+    // A model claim whose metric the report does not know is not judged, still in the group.
+    const Row u = judge({"model", "model_unknown_property", "trend"}, none);
+    EXPECT_EQ(u.status, st::kNotJudged);
+    EXPECT_EQ(u.group, bb::report::kModelGroup);
+}
+
+// ---- counting runs ---------------------------------------------------------------------------
+
+TEST(ClaimMetrics, CaseCountCountsCompleteRunsNotTheCatalog) {
+    Cases c;
+    for (const auto& s : bb::report::catalog()) put(c, s.name(), {});
+    const Claim k{"all", "case_count", "approx", "96", "96", "96"};
+    const Row all = judge(k, c);
+    EXPECT_EQ(all.status, st::kPass);
+    EXPECT_DOUBLE_EQ(*all.ours, 96);
+    c["bi-psd6-a45-free"].state = "partial";
+    EXPECT_EQ(judge(k, c).status, st::kNotRun);
+    EXPECT_EQ(judge(k, Cases{}).status, st::kNotRun);
+}
+
+// ---- forces ----------------------------------------------------------------------------------
+
+TEST(ClaimMetrics, PeakRatioOf16Over7mm) {
+    Cases c;
+    put(c, "mono-d7-a25-baffle", {{"F_R1_peak", 80.0}});
+    put(c, "mono-d16-a25-baffle", {{"F_R1_peak", 140.0}});
+    const Claim k{"mono-d7-a25-baffle mono-d16-a25-baffle",
+                  "force_R1_peak_ratio_d16_over_d7",
+                  "approx",
+                  "2",
+                  "1.5",
+                  "2.0"};
+    const Row r = judge(k, c);
+    EXPECT_NEAR(*r.ours, 1.75, 1e-12);
+    EXPECT_EQ(r.status, st::kPass);
+    c["mono-d16-a25-baffle"].summary["F_R1_peak"] = 170.0;  // 2.125 > 2.0
+    EXPECT_EQ(judge(k, c).status, st::kFail);
+    c["mono-d7-a25-baffle"].summary["F_R1_peak"] = NAN;
+    EXPECT_EQ(judge(k, c).status, st::kNoData);
+}
+
+TEST(ClaimMetrics, LinearityOfR1PeakAgainstFroude) {
+    // One size, four slopes: N_Fr 4..7 against F 1, 3, 2, 4 is the line-fit example above
+    // shifted in x (R^2 unchanged): 0.64.
+    Cases c;
+    const double n[4] = {4, 5, 6, 7}, F[4] = {1, 3, 2, 4};
+    std::string names;
+    for (int i = 0; i < 4; ++i) {
+        const std::string stem = "mono-d10-a" + std::to_string(25 + 5 * i);
+        put(c, stem + "-baffle", {{"F_R1_peak", F[i]}});
+        free_case(c, stem, n[i]);
+        names += stem + "-baffle ";
+    }
+    const Row r = judge({names, "force_R1_peak_vs_NFr_r2", "greater_than", "", "0.6"}, c);
+    EXPECT_NEAR(*r.ours, 0.64, 1e-12);
+    EXPECT_EQ(r.status, st::kPass);
+    EXPECT_EQ(judge({names, "force_R1_peak_vs_NFr_r2", "greater_than", "", "0.7"}, c).status,
+              st::kFail);
+    // A falling line scores 0 whatever its R^2.
+    for (int i = 0; i < 4; ++i)
+        c["mono-d10-a" + std::to_string(25 + 5 * i) + "-baffle"].summary["F_R1_peak"] = 10 - i;
+    EXPECT_DOUBLE_EQ(*judge({names, "force_R1_peak_vs_NFr_r2", "greater_than", "", "0.6"}, c).ours,
+                     0.0);
+}
+
+TEST(ClaimMetrics, RankCorrelationOfSizeAndPeak) {
+    Cases c;
+    const double d[6] = {7, 8, 10, 12.5, 14, 16}, F[6] = {1, 2, 3, 4, 6, 5};
+    std::string names;
+    for (int i = 0; i < 6; ++i) {
+        char n[48];
+        std::snprintf(n, sizeof n, "mono-d%g-a25-baffle", d[i]);
+        put(c, n, {{"F_R1_peak", F[i]}});
+        names += std::string(n) + " ";
+    }
+    const Row r = judge({names, "force_R1_peak_rank_corr_size", "greater_than", "", "0.94"}, c);
+    EXPECT_NEAR(*r.ours, 1 - 12.0 / 210, 1e-12);  // one adjacent swap
+    EXPECT_EQ(r.status, st::kPass);
+    EXPECT_EQ(judge({names, "force_R1_peak_rank_corr_size", "greater_than", "", "0.95"}, c).status,
+              st::kFail);
+}
+
+TEST(ClaimMetrics, BidisperseVelocityAgainstTheMonoMean) {
+    Cases c;
+    free_case(c, "bi-psd1-a25", 4.0, 2.6);
+    free_case(c, "mono-d8-a25", 4.0, 2.4);
+    free_case(c, "mono-d16-a25", 4.0, 2.6);
+    // |2.6 - (2.4 + 2.6)/2| / 2.5 = 0.04
+    const Row r = judge(
+        {"bi-psd1-a25-free", "u_f_max_bi_rel_dev_from_mono_range", "less_than", "", "", "0.05"}, c);
+    EXPECT_NEAR(*r.ours, 0.04, 1e-12);
+    EXPECT_EQ(r.status, st::kPass);
+    c.erase("mono-d16-a25-free");
+    EXPECT_EQ(judge({"bi-psd1-a25-free", "u_f_max_bi_rel_dev_from_mono_range", "less_than", "", "",
+                     "0.05"},
+                    c)
+                  .status,
+              st::kNotRun);
+}
+
+// Bidisperse force statements: PSD1..PSD4 at 25 and 45 deg with peaks and impulses chosen below.
+Cases bi_forces() {
+    Cases c;
+    const char* psd[4] = {"psd1", "psd2", "psd5", "psd6"};  // 16 mm fractions 0.1, 0.2, 0.8, 0.9
+    for (int i = 0; i < 4; ++i) {
+        put(c, std::string("bi-") + psd[i] + "-a25-baffle",
+            {{"F_R1_peak", 100.0 + i},
+             {"F_R2_peak", 30.0 + i},
+             {"ts_impulse_R1", 10.0 + i},
+             {"ts_impulse_R2", 1.0}});
+        put(c, std::string("bi-") + psd[i] + "-a45-baffle",
+            {{"F_R1_peak", 300.0 + 20 * i},
+             {"F_R2_peak", 120.0 - 10 * i},
+             {"ts_impulse_R1", 30.0 + i},
+             {"ts_impulse_R2", 2.0}});
+    }
+    return c;
+}
+const char* kBiNames =
+    "bi-psd1-a25-baffle bi-psd2-a25-baffle bi-psd5-a25-baffle bi-psd6-a25-baffle "
+    "bi-psd1-a45-baffle bi-psd2-a45-baffle bi-psd5-a45-baffle bi-psd6-a45-baffle";
+
+TEST(ClaimMetrics, BidisperseForceTrends) {
+    Cases c = bi_forces();
+    // Range across PSDs: 25 deg 103 - 100 = 3 N, 45 deg 360 - 300 = 60 N.
+    const Row s = judge({kBiNames, "force_R1_peak_bi_spread_vs_slope", "trend"}, c);
+    EXPECT_EQ(s.status, st::kPass);
+    EXPECT_NEAR(*s.ours, 60.0 / 3.0, 1e-12);
+    // Peaks and impulses rise with the 16 mm fraction at both slopes: Spearman 1. With the
+    // PSD6 45 deg impulse set to 1: ranks (1, 2, 3, 0), sum d^2 = 12, rho = 1 - 72/60 < 0.
+    EXPECT_EQ(judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, c).status, st::kPass);
+    Cases falling = c;
+    falling["bi-psd6-a45-baffle"].summary["ts_impulse_R1"] = 1.0;
+    EXPECT_EQ(judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, falling).status, st::kFail);
+    // R2 at 45 deg: PSD5/6 (100, 90 N) below PSD1/2 (120, 110 N); Spearman 45 deg -1 < 25 deg +1.
+    const Row r2 = judge({kBiNames, "force_R2_peak_vs_psd", "trend"}, c);
+    EXPECT_EQ(r2.status, st::kPass);
+    EXPECT_NEAR(*r2.ours, 100.0 / 110.0, 1e-12);
+    // Impulse ratio R2/R1 (1/10 .. 2/33) below the peak ratio (30/100 .. 90/360) everywhere.
+    EXPECT_EQ(judge({kBiNames, "force_R2_over_R1_impulse", "trend"}, c).status, st::kPass);
+    c["bi-psd1-a25-baffle"].summary["ts_impulse_R2"] = 5.0;  // 5/10 > 30/100
+    EXPECT_EQ(judge({kBiNames, "force_R2_over_R1_impulse", "trend"}, c).status, st::kFail);
+}
+
+TEST(ClaimMetrics, BidispersePeaksBetweenTheMonoPeaks) {
+    Cases c;
+    put(c, "bi-psd3-a35-baffle", {{"F_R1_peak", 210.0}});
+    put(c, "mono-d8-a35-baffle", {{"F_R1_peak", 100.0}});
+    put(c, "mono-d16-a35-baffle", {{"F_R1_peak", 200.0}});
+    const Records tol = {{{"source", "Table 8"}, {"quantity", "F_peak"}, {"relative", "0.085"}}};
+    const Claim k{"bi-psd3-a35-baffle", "force_R1_peak_bi_within_mono_8_16", "trend"};
+    EXPECT_EQ(judge(k, c, nullptr, tol).status, st::kPass);  // 210 <= 200 x 1.085 = 217
+    c["bi-psd3-a35-baffle"].summary["F_R1_peak"] = 220.0;
+    EXPECT_EQ(judge(k, c, nullptr, tol).status, st::kFail);
+    EXPECT_EQ(judge(k, c).status, st::kNotJudged);  // no Table 8 tolerance to widen by
+}
+
+TEST(ClaimMetrics, SpeciesShareOnR2AndStaticShareTrend) {
+    Cases c;
+    put(c, "bi-psd2-a45-baffle", {{"ts_share_d16_R2_at_peak", 0.3}});
+    put(c, "bi-psd4-a45-baffle", {{"ts_share_d16_R2_at_peak", 0.45}});
+    put(c, "bi-psd5-a45-baffle", {{"ts_share_d16_R2_at_peak", 0.6}});
+    const Claim k{"bi-psd2-a45-baffle", "force_species16_share_R2_at_peak", "trend"};
+    EXPECT_EQ(judge(k, c).status, st::kPass);
+    c["bi-psd4-a45-baffle"].summary["ts_share_d16_R2_at_peak"] = 0.55;
+    EXPECT_EQ(judge(k, c).status, st::kFail);
+    // Static share falls with size and with slope: 0.6 (7 mm 25) > 0.3 (16 mm 25), 0.2 (7 mm 45)
+    // > 0.05 (16 mm 45); 0.6 > 0.2 and 0.3 > 0.05.
+    put(c, "mono-d7-a25-baffle", {{"static_share_R1_at_peak", 0.6}});
+    put(c, "mono-d16-a25-baffle", {{"static_share_R1_at_peak", 0.3}});
+    put(c, "mono-d7-a45-baffle", {{"static_share_R1_at_peak", 0.2}});
+    put(c, "mono-d16-a45-baffle", {{"static_share_R1_at_peak", 0.05}});
+    const Claim t{"all-mono-baffle", "static_share_R1_at_peak", "trend"};
+    EXPECT_EQ(judge(t, c).status, st::kPass);
+    EXPECT_DOUBLE_EQ(*judge(t, c).ours, 4);
+    c["mono-d16-a45-baffle"].summary["static_share_R1_at_peak"] = 0.25;  // not below 7 mm 45
+    EXPECT_EQ(judge(t, c).status, st::kFail);
+    // As a bound the same metric is the summary value of the listed case.
+    EXPECT_EQ(judge({"mono-d7-a25-baffle", "static_share_R1_at_peak", "greater_than", "", "0.5"}, c)
+                  .status,
+              st::kPass);
+}
+
+}  // namespace
