@@ -23,6 +23,8 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(fmt REQUIRED)
 
 # The source tree's reference_tables/ is where the published numbers live; the program finds it
 # through this build-time definition unless --reference-dir or BAFFLEBENCH_REFERENCE_DIR says otherwise.

@@ -5,7 +5,7 @@
 add_library(bb_io io/json.cpp io/csv.cpp io/h5.cpp)
 target_include_directories(bb_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bb_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(bb_io PUBLIC ${HDF5_C_LIBRARIES})
+target_link_libraries(bb_io PUBLIC ${HDF5_C_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 
 file(GLOB BB_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(bb_engine ${BB_ENGINE_SOURCES})

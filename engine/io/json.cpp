@@ -1,8 +1,11 @@
 #include "io/json.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "io/error.hpp"
@@ -14,267 +17,75 @@ namespace {
     throw UserError(what + ": expected " + expected);
 }
 
-class Parser {
-  public:
-    Parser(const std::string& text, std::string name) : s_(text), name_(std::move(name)) {}
+using Lib = nlohmann::json;
 
-    Value parse_document() {
-        skip();
-        Value v = parse_value();
-        skip();
-        if (pos_ != s_.size()) fail("trailing characters after the JSON value");
-        return v;
-    }
-
-  private:
-    const std::string& s_;
-    std::string name_;
-    size_t pos_ = 0;
-
-    [[noreturn]] void fail(const std::string& msg) const {
-        size_t line = 1, col = 1;
-        for (size_t i = 0; i < pos_ && i < s_.size(); ++i) {
-            if (s_[i] == '\n') {
-                ++line;
-                col = 1;
-            } else {
-                ++col;
-            }
-        }
-        throw UserError(name_ + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " +
-                        msg);
-    }
-    void skip() {
-        while (pos_ < s_.size()) {
-            char c = s_[pos_];
-            if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
-                ++pos_;
-            } else if (c == '/' && pos_ + 1 < s_.size() && s_[pos_ + 1] == '/') {
-                // Comments are allowed in human-written scene files.
-                while (pos_ < s_.size() && s_[pos_] != '\n') ++pos_;
-            } else {
-                break;
-            }
-        }
-    }
-    char peek() const { return pos_ < s_.size() ? s_[pos_] : '\0'; }
-    void expect(char c) {
-        if (peek() != c) fail(std::string("expected '") + c + "'");
-        ++pos_;
-    }
-    Value parse_value() {
-        char c = peek();
-        if (c == '{') return parse_object();
-        if (c == '[') return parse_array();
-        if (c == '"') return Value(parse_string());
-        if (c == 't' || c == 'f' || c == 'n') return parse_word();
-        if (c == '-' || c == '+' || (c >= '0' && c <= '9') || c == '.') return parse_number();
-        fail("unexpected character");
-    }
-    Value parse_word() {
-        auto match = [&](const char* w) {
-            size_t n = std::char_traits<char>::length(w);
-            if (s_.compare(pos_, n, w) == 0) {
-                pos_ += n;
-                return true;
-            }
-            return false;
-        };
-        if (match("true")) return Value(true);
-        if (match("false")) return Value(false);
-        if (match("null")) return Value(nullptr);
-        fail("unknown literal");
-    }
-    Value parse_number() {
-        const char* begin = s_.c_str() + pos_;
-        char* end = nullptr;
-        double d = std::strtod(begin, &end);
-        if (end == begin) fail("malformed number");
-        pos_ += static_cast<size_t>(end - begin);
-        return Value(d);
-    }
-    std::string parse_string() {
-        expect('"');
-        std::string out;
-        while (true) {
-            if (pos_ >= s_.size()) fail("unterminated string");
-            char c = s_[pos_++];
-            if (c == '"') break;
-            if (c == '\\') {
-                if (pos_ >= s_.size()) fail("unterminated escape");
-                char e = s_[pos_++];
-                switch (e) {
-                    case 'n':
-                        out += '\n';
-                        break;
-                    case 't':
-                        out += '\t';
-                        break;
-                    case 'r':
-                        out += '\r';
-                        break;
-                    case 'b':
-                        out += '\b';
-                        break;
-                    case 'f':
-                        out += '\f';
-                        break;
-                    case 'u': {
-                        if (pos_ + 4 > s_.size()) fail("short \\u escape");
-                        unsigned code = std::stoul(s_.substr(pos_, 4), nullptr, 16);
-                        pos_ += 4;
-                        if (code < 0x80) {
-                            out += static_cast<char>(code);
-                        } else if (code < 0x800) {
-                            out += static_cast<char>(0xC0 | (code >> 6));
-                            out += static_cast<char>(0x80 | (code & 0x3F));
-                        } else {
-                            out += static_cast<char>(0xE0 | (code >> 12));
-                            out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
-                            out += static_cast<char>(0x80 | (code & 0x3F));
-                        }
-                        break;
-                    }
-                    default:
-                        out += e;
-                }
-            } else {
-                out += c;
-            }
-        }
-        return out;
-    }
-    Value parse_array() {
-        expect('[');
-        Array a;
-        skip();
-        if (peek() == ']') {
-            ++pos_;
+Value from_lib(const Lib& j) {
+    switch (j.type()) {
+        case Lib::value_t::null:
+        case Lib::value_t::discarded:
+            return Value();
+        case Lib::value_t::boolean:
+            return Value(j.get<bool>());
+        case Lib::value_t::number_integer:
+        case Lib::value_t::number_unsigned:
+        case Lib::value_t::number_float:
+            return Value(j.get<double>());
+        case Lib::value_t::string:
+            return Value(j.get<std::string>());
+        case Lib::value_t::array: {
+            Array a;
+            a.reserve(j.size());
+            for (const auto& e : j) a.push_back(from_lib(e));
             return Value(std::move(a));
         }
-        while (true) {
-            skip();
-            a.push_back(parse_value());
-            skip();
-            if (peek() == ',') {
-                ++pos_;
-                skip();
-                if (peek() == ']') break;  // tolerate a trailing comma
-                continue;
-            }
-            break;
-        }
-        expect(']');
-        return Value(std::move(a));
-    }
-    Value parse_object() {
-        expect('{');
-        Object o;
-        skip();
-        if (peek() == '}') {
-            ++pos_;
+        case Lib::value_t::object: {
+            Object o;
+            for (const auto& [k, e] : j.items()) o.emplace(k, from_lib(e));
             return Value(std::move(o));
         }
-        while (true) {
-            skip();
-            std::string key = parse_string();
-            skip();
-            expect(':');
-            skip();
-            if (o.count(key)) fail("duplicate key '" + key + "'");
-            o.emplace(key, parse_value());
-            skip();
-            if (peek() == ',') {
-                ++pos_;
-                skip();
-                if (peek() == '}') break;
-                continue;
-            }
+        case Lib::value_t::binary:
             break;
-        }
-        expect('}');
-        return Value(std::move(o));
     }
-};
-
-void escape(std::string& out, const std::string& s) {
-    out += '"';
-    for (char c : s) {
-        switch (c) {
-            case '"':
-                out += "\\\"";
-                break;
-            case '\\':
-                out += "\\\\";
-                break;
-            case '\n':
-                out += "\\n";
-                break;
-            case '\t':
-                out += "\\t";
-                break;
-            case '\r':
-                out += "\\r";
-                break;
-            default:
-                if (static_cast<unsigned char>(c) < 0x20) {
-                    char buf[8];
-                    std::snprintf(buf, sizeof buf, "\\u%04x", c);
-                    out += buf;
-                } else {
-                    out += c;
-                }
-        }
-    }
-    out += '"';
+    throw UserError("unsupported JSON value (binary)");
 }
 
-void write(std::string& out, const Value& v, int indent, int depth) {
-    auto newline = [&](int d) {
-        if (indent < 0) return;
-        out += '\n';
-        out.append(static_cast<size_t>(indent * d), ' ');
-    };
-    if (v.is_null()) {
-        out += "null";
-    } else if (v.is_bool()) {
-        out += std::get<bool>(v.v) ? "true" : "false";
-    } else if (v.is_number()) {
-        double d = std::get<double>(v.v);
-        if (!std::isfinite(d)) {
-            out += "null";
-        } else {
-            char buf[32];
-            std::snprintf(buf, sizeof buf, "%.10g", d);
-            out += buf;
-        }
-    } else if (v.is_string()) {
-        escape(out, std::get<std::string>(v.v));
-    } else if (v.is_array()) {
-        const auto& a = std::get<Array>(v.v);
-        out += '[';
-        for (size_t i = 0; i < a.size(); ++i) {
-            if (i) out += ',';
-            newline(depth + 1);
-            write(out, a[i], indent, depth + 1);
-        }
-        if (!a.empty()) newline(depth);
-        out += ']';
-    } else {
-        const auto& o = std::get<Object>(v.v);
-        out += '{';
-        bool first = true;
-        for (const auto& [k, val] : o) {
-            if (!first) out += ',';
-            first = false;
-            newline(depth + 1);
-            escape(out, k);
-            out += indent < 0 ? ":" : ": ";
-            write(out, val, indent, depth + 1);
-        }
-        if (!o.empty()) newline(depth);
-        out += '}';
+// Integral doubles below 2^53 are written as integers ("3", not "3.0"); every other number as
+// the shortest text that reads back to the same double; NaN and infinities as null.
+Lib to_lib(const Value& v) {
+    if (v.is_null()) return nullptr;
+    if (v.is_bool()) return std::get<bool>(v.v);
+    if (v.is_number()) {
+        const double d = std::get<double>(v.v);
+        if (!std::isfinite(d)) return nullptr;
+        if (d == std::trunc(d) && std::fabs(d) < 9007199254740992.0)
+            return static_cast<std::int64_t>(d);
+        return d;
     }
+    if (v.is_string()) return std::get<std::string>(v.v);
+    if (v.is_array()) {
+        Lib a = Lib::array();
+        for (const auto& e : std::get<Array>(v.v)) a.push_back(to_lib(e));
+        return a;
+    }
+    Lib o = Lib::object();
+    for (const auto& [k, e] : std::get<Object>(v.v)) o[k] = to_lib(e);
+    return o;
+}
+
+// Levenshtein distance, for "did you mean" on misspelt keys.
+size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j) {
+            const size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
 }
 }  // namespace
 
@@ -324,7 +135,26 @@ bool Value::get_bool(const std::string& key, bool fallback) const {
 Value& Value::operator[](const std::string& key) { return object_mut()[key]; }
 
 Value parse(const std::string& text, const std::string& source_name) {
-    return Parser(text, source_name).parse_document();
+    try {
+        // Comments (// and /* */) are allowed in human-written scene and profile files.
+        return from_lib(Lib::parse(text, nullptr, true, true));
+    } catch (const Lib::parse_error& e) {
+        // Name the line and column of the offending byte, then the library's reason.
+        size_t line = 1, col = 1;
+        const size_t upto = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+        for (size_t i = 0; i < upto; ++i) {
+            if (text[i] == '\n') {
+                ++line;
+                col = 1;
+            } else {
+                ++col;
+            }
+        }
+        std::string why = e.what();
+        if (const auto p = why.find(": "); p != std::string::npos) why = why.substr(p + 2);
+        throw UserError(source_name + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                        ": " + why);
+    }
 }
 
 Value parse_file(const std::string& path) {
@@ -336,10 +166,30 @@ Value parse_file(const std::string& path) {
 }
 
 std::string dump(const Value& value, int indent) {
-    std::string out;
-    write(out, value, indent, 0);
+    std::string out = to_lib(value).dump(indent < 0 ? -1 : indent);
     if (indent >= 0) out += '\n';
     return out;
+}
+
+void check_keys(const Value& object, const std::vector<std::string>& allowed,
+                const std::string& where) {
+    for (const auto& [key, value] : object.object(where)) {
+        if (!key.empty() && key[0] == '_') continue;  // "_comment" and the like
+        if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+        std::string best;
+        size_t best_d = std::string::npos;
+        for (const auto& a : allowed)
+            if (const size_t d = edit_distance(key, a); d < best_d) {
+                best_d = d;
+                best = a;
+            }
+        std::string msg = where + ": unknown key '" + key + "'";
+        if (!best.empty() && best_d <= std::max<size_t>(2, key.size() / 3))
+            msg += " (did you mean '" + best + "'?)";
+        msg += "; valid keys:";
+        for (const auto& a : allowed) msg += " " + a;
+        throw UserError(msg);
+    }
 }
 
 void write_file(const std::string& path, const Value& value, int indent) {

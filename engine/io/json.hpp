@@ -1,6 +1,8 @@
 #pragma once
-// A small JSON value with a parser and a writer. It is enough for scene files, fit output and the
-// report's diff.json; it is not a general-purpose library (no \u escapes beyond ASCII on output).
+// A JSON value tree with typed access whose errors name the key (bb::UserError), for scene files,
+// profiles, fit output and the report's diff.json. Parsing and writing are nlohmann-json's: numbers
+// are written as the shortest text that reads back to the same double (integral values as
+// integers), NaN and infinities as null; comments are allowed in input files.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -63,5 +65,11 @@ Value parse_file(const std::string& path);
 // Write; indent < 0 writes compactly. Non-finite numbers are written as null.
 std::string dump(const Value& value, int indent = 2);
 void write_file(const std::string& path, const Value& value, int indent = 2);
+
+// Throws bb::UserError when `object` has a key not in `allowed` (keys starting with '_' are
+// comments), naming `where`, the key, the nearest valid name and the valid keys: a misspelt key
+// ("gravty") is an error, not a silent default.
+void check_keys(const Value& object, const std::vector<std::string>& allowed,
+                const std::string& where);
 
 }  // namespace bb::json

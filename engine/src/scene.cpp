@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <map>
 #include <random>
-#include <set>
 
 #include "io/error.hpp"
 #include "io/h5.hpp"
@@ -26,22 +25,69 @@ int material_index(const MaterialTable& mt, const json::Value& obj, const std::s
     if (m < 0) throw UserError(what + ": unknown material '" + name + "'");
     return m;
 }
+
+// The keys each part of a scene file may have (engine/scenes/README.md); anything else is a
+// misspelling and an error.
+const std::vector<std::string> kSceneKeys = {"dt",
+                                             "duration",
+                                             "gravity",
+                                             "skin",
+                                             "periodic_y",
+                                             "outlet_x",
+                                             "datum",
+                                             "materials",
+                                             "pairs",
+                                             "particles",
+                                             "blocks",
+                                             "walls",
+                                             "record",
+                                             "output",
+                                             "label",
+                                             "force_dt",
+                                             "max_overlap_ratio",
+                                             "max_energy_growth",
+                                             "energy_check_interval"};
+
+// "particles[3]" etc.: which entry of a list an error is about.
+std::string entry(const char* list, size_t k) {
+    return std::string(list) + "[" + std::to_string(k) + "]";
+}
+
+// Sphere count of a block before any is made: a block of billions is refused up front.
+long long block_count(const Vec3& lo, const Vec3& hi, double r, double s) {
+    auto n = [&](double a, double b) {
+        const double k = std::floor((b - a - 2 * r + 1e-12) / s) + 1;
+        return k > 0 ? k : 0.0;
+    };
+    const double total = n(lo.x, hi.x) * n(lo.y, hi.y) * n(lo.z, hi.z);
+    return total > 9e18 ? static_cast<long long>(9e18) : static_cast<long long>(total);
+}
+constexpr long long kMaxSceneParticles = 20'000'000;  // ~5 GB of particle and neighbour data
 }  // namespace
 
 Simulation build_scene(const json::Value& scene) {
+    json::check_keys(scene, kSceneKeys, "scene");
     MaterialTable mt;
-    for (const auto& m : scene.at("materials").array("materials"))
-        mt.add({m.at("name").string("materials.name"), m.get("density", 0.0),
-                m.at("young").number("materials.young"),
-                m.at("poisson").number("materials.poisson")});
+    const auto& materials = scene.at("materials").array("materials");
+    for (size_t k = 0; k < materials.size(); ++k) {
+        const auto& m = materials[k];
+        const std::string what = entry("materials", k);
+        json::check_keys(m, {"name", "density", "young", "poisson"}, what);
+        mt.add({m.at("name").string(what + ".name"), m.get("density", 0.0),
+                m.at("young").number(what + ".young"), m.at("poisson").number(what + ".poisson")});
+    }
     if (scene.has("pairs"))
         for (const auto& p : scene.at("pairs").array("pairs")) {
+            json::check_keys(p, {"a", "b", "restitution", "friction", "rolling_friction"}, "pairs");
             const int a = material_index(mt, json::Object{{"material", p.at("a")}}, "pairs.a");
             const int b = material_index(mt, json::Object{{"material", p.at("b")}}, "pairs.b");
             mt.set_pair(a, b,
                         {p.get("restitution", 0.5), p.get("friction", 0.5),
                          p.get("rolling_friction", 0.0)});
         }
+    if (scene.has("record"))
+        json::check_keys(scene.at("record"), {"interval", "walls", "particles", "energy"},
+                         "record");
     SimulationConfig cfg;
     cfg.dt = scene.at("dt").number("dt");
     cfg.gravity = vec_or(scene, "gravity", {0, 0, -9.81});
@@ -70,28 +116,54 @@ Simulation build_scene(const json::Value& scene) {
             throw UserError(what + ": no `pairs` entry for materials '" + mt.material(a).name +
                             "' and '" + mt.material(b).name + "'");
     };
-    // The materials particles use, each once: every pair of them (and each with every wall
-    // material) must have a `pairs` entry.
-    std::set<int> particle_materials;
-    if (scene.has("particles"))
-        for (const auto& p : scene.at("particles").array("particles")) {
-            const int m = material_index(mt, p, "particles");
-            particle_materials.insert(m);
-            sim.add_particle(vec(p.at("pos"), "particles.pos"), p.at("radius").number("radius"), m,
-                             static_cast<int>(p.get("species", 0.0)), vec_or(p, "vel", {}),
-                             vec_or(p, "omega", {}));
+    // The materials particles use, with how many particles each: every pair of them that can
+    // meet (two particles of one material, or one of each of two) and each with every wall
+    // material must have a `pairs` entry. A single particle needs no particle pair.
+    std::map<int, long long> particle_materials;
+    if (scene.has("particles")) {
+        const auto& list = scene.at("particles").array("particles");
+        for (size_t k = 0; k < list.size(); ++k) {
+            const auto& p = list[k];
+            const std::string what = entry("particles", k);
+            json::check_keys(p, {"pos", "radius", "material", "vel", "omega", "species"}, what);
+            const int m = material_index(mt, p, what);
+            particle_materials[m] += 1;
+            try {
+                sim.add_particle(vec(p.at("pos"), what + ".pos"),
+                                 p.at("radius").number(what + ".radius"), m,
+                                 static_cast<int>(p.get("species", 0.0)), vec_or(p, "vel", {}),
+                                 vec_or(p, "omega", {}));
+            } catch (const UserError& e) {
+                throw UserError(what + ": " + e.what());
+            }
         }
-    if (scene.has("blocks"))
-        for (const auto& b : scene.at("blocks").array("blocks")) {
-            const int m = material_index(mt, b, "blocks");
-            particle_materials.insert(m);
-            const Vec3 lo = vec(b.at("lo"), "blocks.lo"), hi = vec(b.at("hi"), "blocks.hi");
-            const double r = b.at("radius").number("blocks.radius");
+    }
+    if (scene.has("blocks")) {
+        const auto& list = scene.at("blocks").array("blocks");
+        long long total = static_cast<long long>(sim.particles().size());
+        for (size_t k = 0; k < list.size(); ++k) {
+            const auto& b = list[k];
+            const std::string what = entry("blocks", k);
+            json::check_keys(
+                b, {"lo", "hi", "radius", "material", "spacing", "jitter", "seed", "species"},
+                what);
+            const int m = material_index(mt, b, what);
+            const Vec3 lo = vec(b.at("lo"), what + ".lo"), hi = vec(b.at("hi"), what + ".hi");
+            const double r = b.at("radius").number(what + ".radius");
+            if (!(r > 0)) throw UserError(what + ".radius must be > 0");
             const double s = b.get("spacing", 2.02 * r);
-            if (s < 2 * r) throw UserError("blocks.spacing must be >= the diameter");
+            if (!(s >= 2 * r)) throw UserError(what + ".spacing must be >= the diameter");
             const double jit = b.get("jitter", 0.0);
-            if (jit < 0 || 2 * jit > s - 2 * r)
-                throw UserError("blocks.jitter must be in [0, (spacing - diameter)/2]");
+            if (!(jit >= 0 && 2 * jit <= s - 2 * r))
+                throw UserError(what + ".jitter must be in [0, (spacing - diameter)/2]");
+            const long long count = block_count(lo, hi, r, s);
+            total += count;
+            if (total > kMaxSceneParticles)
+                throw UserError(what + " asks for " + std::to_string(count) +
+                                " spheres (scene total " + std::to_string(total) + ", limit " +
+                                std::to_string(kMaxSceneParticles) +
+                                "): enlarge the radius or spacing, or shrink the box");
+            particle_materials[m] += count;
             std::mt19937_64 rng(static_cast<unsigned long>(b.get("seed", 1.0)));
             std::uniform_real_distribution<double> u(-jit, jit);
             for (double z = lo.z + r; z <= hi.z - r + 1e-12; z += s)
@@ -100,12 +172,16 @@ Simulation build_scene(const json::Value& scene) {
                         sim.add_particle({x + u(rng), y + u(rng), z}, r, m,
                                          static_cast<int>(b.get("species", 0.0)));
         }
-    for (int a : particle_materials)
-        for (int b : particle_materials) check_pair(a, b, "particles");
+    }
+    for (const auto& [a, na] : particle_materials)
+        for (const auto& [b, nb] : particle_materials)
+            if (a != b || na > 1) check_pair(a, b, "particles");
     if (scene.has("walls"))
         for (const auto& w : scene.at("walls").array("walls")) {
+            json::check_keys(w, {"type", "point", "normal", "lo", "hi", "material", "tag"},
+                             "walls");
             const int m = material_index(mt, w, "walls");
-            for (int pm : particle_materials) check_pair(pm, m, "walls");
+            for (const auto& [pm, count] : particle_materials) check_pair(pm, m, "walls");
             const std::string type = w.at("type").string("walls.type");
             const std::string tag = w.get("tag", std::string("wall"));
             if (type == "plane")
@@ -127,6 +203,10 @@ SceneRun run_scene(const json::Value& scene, const std::string& output, int thre
     const double duration = scene.at("duration").number("duration");
     if (!(duration > 0)) throw UserError("duration must be > 0");
     const long long steps = static_cast<long long>(std::llround(duration / sim.dt()));
+    if (steps < 1)
+        throw UserError("duration " + json::dump(duration, -1) +
+                        "s is shorter than one time step (" + json::dump(sim.dt(), -1) +
+                        "s): nothing would be simulated");
     const json::Value rec = scene.has("record") ? scene.at("record") : json::Value(json::Object{});
     const double interval = rec.get("interval", duration / 100);
     const long long every =

@@ -50,6 +50,11 @@ Fidelity load_fidelity(const std::string& name) {
         throw UserError("unknown fidelity '" + name + "' (profiles: " + names + ")");
     }
     const json::Value& p = all.at(name);
+    json::check_keys(
+        p,
+        {"young_scale", "young_floor", "dt", "periods", "sample_interval", "skin_diameters",
+         "max_time", "settle_max_time", "mass_scale", "seed", "measured_error"},
+        "fidelity.json: profile '" + name + "'");
     Fidelity f;
     f.name = name;
     f.young_scale = p.get("young_scale", 1.0);
@@ -61,6 +66,7 @@ Fidelity load_fidelity(const std::string& name) {
     f.max_time = p.get("max_time", 6.0);
     f.settle_max_time = p.get("settle_max_time", 1.5);
     f.mass_scale = p.get("mass_scale", 1.0);
+    f.seed = static_cast<int>(p.get("seed", 1.0));
     f.measured_error = p.get("measured_error", std::string());
     if (f.periods < 1 || f.periods > 3) throw UserError("fidelity periods must be 1, 2 or 3");
     return f;

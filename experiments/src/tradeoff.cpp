@@ -68,6 +68,7 @@ Ladders parse_ladders(const json::Value& doc, const std::string& source) {
         Rung r;
         r.name = v.at("name").string("rung name");
         const std::string where = source + ": rung '" + r.name + "'";
+        json::check_keys(v, {"name", "ladder", "label", "base", "profile", "overrides"}, where);
         if (!names.insert(r.name).second) throw UserError(where + " is defined twice");
         r.ladder = v.at("ladder").string(where + " ladder");
         r.label = v.get("label", r.name);

@@ -46,3 +46,77 @@ TEST(Scene, MissingPairOrKeyIsAClearError) {
     }
     EXPECT_THROW(build_scene(json::parse(R"({"materials": []})")), UserError);  // no dt
 }
+
+namespace {
+// The message of the UserError `f` throws ("" if none).
+template <class F>
+std::string error_of(F&& f) {
+    try {
+        f();
+    } catch (const UserError& e) {
+        return e.what();
+    }
+    return "";
+}
+const char* kOneMaterial =
+    R"("materials": [{"name": "a", "density": 2650, "young": 5e10, "poisson": 0.12}])";
+}  // namespace
+
+TEST(Scene, MisspeltKeysAreRefusedWithTheNearestName) {
+    const std::string top =
+        std::string(R"({"dt": 1e-6, "duration": 1e-5, "gravty": [0, 0, 0], )") + kOneMaterial + "}";
+    const std::string e1 = error_of([&] { build_scene(json::parse(top)); });
+    EXPECT_NE(e1.find("unknown key 'gravty'"), std::string::npos) << e1;
+    EXPECT_NE(e1.find("did you mean 'gravity'"), std::string::npos) << e1;
+    const std::string particle = std::string(R"({"dt": 1e-6, "duration": 1e-5, )") + kOneMaterial +
+                                 R"(, "particles": [{"pos": [0, 0, 1], "radius": 0.005,
+        "material": "a"}, {"pos": [0, 0, 2], "radius": 0.005, "material": "a",
+        "velocity": [1, 0, 0]}]})";
+    const std::string e2 = error_of([&] { build_scene(json::parse(particle)); });
+    EXPECT_NE(e2.find("particles[1]: unknown key 'velocity'"), std::string::npos) << e2;
+    // "_comment" keys are documentation, not errors.
+    const std::string commented =
+        std::string(R"({"_comment": "x", "dt": 1e-6, "duration": 1e-5, )") + kOneMaterial + "}";
+    EXPECT_EQ(error_of([&] { build_scene(json::parse(commented)); }), "");
+}
+
+TEST(Scene, OneParticleNeedsNoPairButTwoDo) {
+    const std::string one =
+        std::string(R"({"dt": 1e-6, "duration": 1e-5, )") + kOneMaterial +
+        R"(, "particles": [{"pos": [0, 0, 1], "radius": 0.005, "material": "a"}]})";
+    EXPECT_EQ(error_of([&] { build_scene(json::parse(one)); }), "");
+    const std::string two = std::string(R"({"dt": 1e-6, "duration": 1e-5, )") + kOneMaterial +
+                            R"(, "particles": [{"pos": [0, 0, 1], "radius": 0.005, "material": "a"},
+                                {"pos": [0, 0, 2], "radius": 0.005, "material": "a"}]})";
+    EXPECT_NE(error_of([&] { build_scene(json::parse(two)); }).find("no `pairs` entry"),
+              std::string::npos);
+}
+
+TEST(Scene, BadParticleIsNamedByIndex) {
+    const std::string s = std::string(R"({"dt": 1e-6, "duration": 1e-5, )") + kOneMaterial +
+                          R"(, "pairs": [{"a": "a", "b": "a"}], "particles": [
+        {"pos": [0, 0, 1], "radius": 0.005, "material": "a"},
+        {"pos": [0, 0, 2], "radius": -1, "material": "a"}]})";
+    const std::string e = error_of([&] { build_scene(json::parse(s)); });
+    EXPECT_NE(e.find("particles[1]"), std::string::npos) << e;
+    EXPECT_NE(e.find("radius must be > 0"), std::string::npos) << e;
+}
+
+TEST(Scene, ABlockOfBillionsIsRefusedBeforeAllocation) {
+    // A 10 m cube of 1 mm spheres on a 2.02 mm lattice: (10/2.02e-3)^3 ≈ 1.2e11 spheres.
+    const std::string s = std::string(R"({"dt": 1e-7, "duration": 1e-6, )") + kOneMaterial +
+                          R"(, "pairs": [{"a": "a", "b": "a"}], "blocks": [
+        {"lo": [0, 0, 0], "hi": [10, 10, 10], "radius": 0.001, "material": "a"}]})";
+    const std::string e = error_of([&] { build_scene(json::parse(s)); });
+    EXPECT_NE(e.find("blocks[0] asks for"), std::string::npos) << e;
+}
+
+TEST(Scene, DurationShorterThanOneStepIsRefused) {
+    const auto out = std::filesystem::temp_directory_path() / "bb_scene_zero_steps.h5";
+    const std::string s =
+        std::string(R"({"dt": 1e-3, "duration": 1e-4, "force_dt": true, )") + kOneMaterial +
+        R"(, "particles": [{"pos": [0, 0, 1], "radius": 0.005, "material": "a"}]})";
+    const std::string e = error_of([&] { run_scene(json::parse(s), out.string(), 1, "t"); });
+    EXPECT_NE(e.find("shorter than one time step"), std::string::npos) << e;
+    EXPECT_FALSE(std::filesystem::exists(out));
+}

@@ -42,3 +42,33 @@ TEST(Csv, BadNumberIsAClearError) {
     EXPECT_THROW(t.number(0, "a"), UserError);
     EXPECT_THROW(csv::parse("a,b\n1\n", "t.csv"), UserError);
 }
+
+TEST(Json, NumbersRoundTripExactly) {
+    // Values the old %.10g writer rounded: a time step of a softened profile and a parameter hash
+    // input must come back as the same double.
+    for (const double d :
+         {3.1622776601683795e-05, 0.1 + 0.2, 1.0 / 3.0, 5e7, -2.5e-300, 123456789.0}) {
+        const json::Value back = json::parse(json::dump(json::Value(d), -1));
+        EXPECT_EQ(back.number(), d) << json::dump(json::Value(d), -1);
+    }
+    EXPECT_EQ(json::dump(json::Value(3.0), -1), "3");  // integral values are written as integers
+}
+
+TEST(Json, CommentsAreAllowedInFiles) {
+    const json::Value v = json::parse("// a scene\n{\"a\": 1 /* one */}\n", "scene.json");
+    EXPECT_EQ(v.at("a").number(), 1.0);
+}
+
+TEST(Json, CheckKeysNamesTheNearestValidKey) {
+    const json::Value v = json::parse(R"({"vel": [1, 0, 0], "radus": 0.005, "_comment": "ok"})");
+    try {
+        json::check_keys(v, {"pos", "vel", "radius"}, "particles[0]");
+        FAIL() << "a misspelt key was accepted";
+    } catch (const UserError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("particles[0]: unknown key 'radus' (did you mean 'radius'?)"),
+                  std::string::npos)
+            << m;
+    }
+    EXPECT_NO_THROW(json::check_keys(v, {"vel", "radius", "radus"}, "x"));
+}
