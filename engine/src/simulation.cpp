@@ -136,6 +136,35 @@ void Simulation::remove_wall(int wall) {
             p_.wall_force[k] = Vec3{};
         }
     need_rebuild_ = true;
+    note_wall_motion();
+}
+
+void Simulation::set_wall_velocity(int wall, const Vec3& v) {
+    if (wall < 0 || static_cast<size_t>(wall) >= walls_.size())
+        throw UserError("set_wall_velocity: no wall " + std::to_string(wall) + " (there are " +
+                        std::to_string(walls_.size()) + ")");
+    if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)))
+        throw UserError("set_wall_velocity: the velocity of wall " + std::to_string(wall) +
+                        " must be finite");
+    walls_[static_cast<size_t>(wall)].velocity = v;
+    note_wall_motion();
+}
+
+void Simulation::note_wall_motion() {
+    moving_walls_ = false;
+    for (const Wall& w : walls_) moving_walls_ = moving_walls_ || (w.active && w.moving());
+}
+
+// Walls move with the particles' drift, so that the forces of step n+1 see both at t_{n+1}.
+void Simulation::move_walls() {
+    const double half_skin = 0.5 * cfg_.skin;
+    for (Wall& w : walls_) {
+        if (!w.active || !w.moving()) continue;
+        w.translate(w.velocity * cfg_.dt);
+        // A particle may move half the skin before a rebuild and the wall the other half: a
+        // contact that can start before the next build is then always in a wall slot.
+        if (w.moved_distance() > half_skin) need_rebuild_ = true;
+    }
 }
 
 Vec3 Simulation::wrapped(const Vec3& x) const {
@@ -197,7 +226,7 @@ void Simulation::check_dt() {
 // Watchdogs (SimulationConfig): numerical trouble stops the run, naming its cause.
 double Simulation::watched_energy() const {
     return kinetic_energy() + potential_energy() + ledger_.dissipated_total() + ledger_.removed() +
-           ledger_.elastic;
+           ledger_.elastic - ledger_.wall_work;
 }
 
 void Simulation::throw_non_finite(const char* what) const {
@@ -470,6 +499,7 @@ void Simulation::rebuild() {
                         " walls at once; walls overlap too much");
 
     std::copy(p_.pos.begin(), p_.pos.end(), p_.pos_at_build.begin());
+    for (Wall& w : walls_) w.moved = Vec3{};
     stats_.rebuilds++;
     stats_.pairs_in_list = static_cast<long long>(nbr_.size());
     need_rebuild_ = false;
@@ -532,7 +562,7 @@ void Simulation::compute_forces() {
             T[i] = Vec3{};
         }
         StepDissipation pp_diss;
-        double pp_roll = 0, elastic = 0;
+        double pp_roll = 0, elastic = 0, wall_work = 0;
         for (size_t i = a; i < b; ++i) {
             const Vec3 xi = X[i], vi = V[i], wi = W[i];
             const double ri = R[i], iri = IR[i], imi = IM[i];
@@ -607,7 +637,8 @@ void Simulation::compute_forces() {
                 ++contacts;
                 const double delta = ri - dist;
                 const double li = ri - 0.5 * delta;
-                const Vec3 vrel = vi - cross(li * wi, nn);
+                // A moving wall's surface point moves at its velocity (rigid translation).
+                const Vec3 vrel = vi - wall.velocity - cross(li * wi, nn);
                 const PairConstants& P = mats.pair(mi, wall.material);
                 StepDissipation wd;
                 double wel = 0;
@@ -624,6 +655,8 @@ void Simulation::compute_forces() {
                     }
                 }
                 if constexpr (Ledger) {
+                    // Power of the wall's force on the particle at the wall's velocity.
+                    wall_work += dot(cf.force, wall.velocity) * dt;
                     S.diss_n[static_cast<size_t>(wall.ledger_class)] += wd.normal;
                     S.diss_t[static_cast<size_t>(wall.ledger_class)] += wd.tangential;
                     elastic += wel;
@@ -644,6 +677,7 @@ void Simulation::compute_forces() {
             S.diss_t[0] += pp_diss.tangential;
             S.diss_r[0] += pp_roll;
             S.elastic = elastic;
+            S.wall_work = wall_work;
         }
         S.max_overlap = max_ov;
         S.contacts = contacts;
@@ -673,6 +707,7 @@ void Simulation::compute_forces() {
                 ledger_.rolling[k] += S.diss_r[k];
             }
             elastic += S.elastic;
+            ledger_.wall_work += S.wall_work;
         }
         stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, S.max_overlap);
     }
@@ -763,6 +798,7 @@ void Simulation::step(long long nsteps) {
     for (long long s = 0; s < nsteps; ++s) {
         auto t0 = Clock::now();
         drift();  // first half kick + drift
+        if (moving_walls_) move_walls();
         stats_.time_integrate += seconds_since(t0);
         if (need_rebuild_) rebuild();
         t0 = Clock::now();

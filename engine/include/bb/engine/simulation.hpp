@@ -65,6 +65,9 @@ struct EnergyLedger {
     double removed_kinetic = 0, removed_potential = 0, removed_mass = 0;  // outlet (E_r = KE+PE)
     long long removed_count = 0;
     double elastic = 0;  // E_s: elastic energy stored in contacts at the last step
+    // W: work moving walls did on the particles, Σ F_wall→particle · v_wall Δt over the
+    // contacts of every step. The balance is E_k + E_p + E_d + E_r + E_s = E_0 + W.
+    double wall_work = 0;
     double dissipated(size_t cls) const { return normal[cls] + tangential[cls] + rolling[cls]; }
     double dissipated_total() const;
     double removed() const { return removed_kinetic + removed_potential; }
@@ -103,6 +106,12 @@ class Simulation {
     int add_plane(const Vec3& point, const Vec3& normal, int material, const std::string& tag);
     int add_box(const Vec3& lo, const Vec3& hi, int material, const std::string& tag);
     void remove_wall(int wall);
+    // The wall (plane or box) translates rigidly at v from the next step on (v = 0 stops it):
+    // its point, corners and torque reference move by v Δt per step, its contacts see v as the
+    // partner's velocity, and the ledger books the work it does (EnergyLedger::wall_work). The
+    // neighbour data are rebuilt when a wall has moved more than half the skin since the last
+    // build (a plane: along its normal).
+    void set_wall_velocity(int wall, const Vec3& v);
     void set_gravity(const Vec3& g) {
         cfg_.gravity = g;
         energy_ref_set_ = false;
@@ -172,6 +181,8 @@ class Simulation {
     void rebuild();
     void half_kick();
     void drift();
+    void move_walls();
+    void note_wall_motion();  // sets moving_walls_
     void check_dt();
     double watched_energy() const;  // E_k + E_p + E_d + E_r + E_s (ledger on)
     void check_overlap() const;
@@ -197,6 +208,7 @@ class Simulation {
     double energy_ref_ = 0;  // E_0 of the energy watchdog
     long long energy_check_every_ = 1, steps_since_energy_check_ = 0;
     bool rolling_ = false;
+    bool moving_walls_ = false;  // any active wall with a velocity
     double max_radius_ = 0;
     long long steps_since_build_ = 0;
 
@@ -216,7 +228,7 @@ class Simulation {
         std::vector<Halo> halo;
         std::vector<WallLoad> loads;
         std::vector<double> diss_n, diss_t, diss_r;
-        double elastic = 0, max_overlap = 0;
+        double elastic = 0, max_overlap = 0, wall_work = 0;
         long long contacts = 0;
     };
     std::vector<ChunkScratch> scratch_;

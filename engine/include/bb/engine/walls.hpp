@@ -3,8 +3,11 @@
 // axis-aligned boxes (baffles, the gate, side walls, a finite flume base). Each wall has a
 // material, a tag (its energy-ledger class: walls with the same tag share one class), and an
 // active flag; walls can be added or removed during a run. Force and torque on each wall
-// (torque about `ref`) are summed every step.
+// (torque about `ref`) are summed every step. A wall may translate rigidly at a constant
+// velocity (Simulation::set_wall_velocity): its point/lo/hi/ref move every step and its contacts
+// see that velocity as the partner's.
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "bb/engine/vec3.hpp"
@@ -21,6 +24,22 @@ struct Wall {
     std::string tag;
     int ledger_class = 0;  // 1.. by tag (0 is particle–particle)
     bool active = true;
+    Vec3 velocity;  // rigid translation (m/s); zero for a fixed wall
+    Vec3 moved;     // displacement since the last neighbour build (the skin check)
+    bool moving() const { return velocity.x != 0 || velocity.y != 0 || velocity.z != 0; }
+    // Moves the wall rigidly by d.
+    void translate(const Vec3& d) {
+        point += d;
+        lo += d;
+        hi += d;
+        ref += d;
+        moved += d;
+    }
+    // How far the wall has moved towards or away from the particles since the last build: a
+    // plane's motion within its own plane changes no gap.
+    double moved_distance() const {
+        return kind == Kind::Plane ? std::fabs(dot(moved, normal)) : norm(moved);
+    }
 };
 
 // Signed distance from a sphere centre to the wall surface and the unit normal from the wall's
