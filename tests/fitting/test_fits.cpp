@@ -26,13 +26,16 @@ std::vector<fit::PsiEPoint> psi_e_data(double a, double b, double sigma, unsigne
     return pts;
 }
 
+// Eq. 20 typed out here, not taken from jet_model.hpp (the fit evaluates that one):
+// psi_m = (c + d N_Fr)(1 + k (S_B/delta - 4.375)).
 std::vector<fit::PsiMPoint> psi_m_data(const double* cdk, double sigma, unsigned seed) {
     std::mt19937 rng(seed);
     std::normal_distribution<double> noise(0.0, sigma);
     std::vector<fit::PsiMPoint> pts;
     for (double n = 4.0; n <= 7.5; n += 0.5)
         for (double x : kRatios)
-            pts.push_back({n, x, jet::psi_m_form(cdk, n, x, 4.375) + noise(rng)});
+            pts.push_back(
+                {n, x, (cdk[0] + cdk[1] * n) * (1.0 + cdk[2] * (x - 4.375)) + noise(rng)});
     return pts;
 }
 
@@ -79,6 +82,45 @@ TEST(Fits, PsiELineRecoversKnownCoefficients) {
     EXPECT_LT(r.residual_std / 0.01, 1.32);
     // residuals are observed - fitted
     EXPECT_NEAR(r.residuals[3], pts[3].psi_e - r.fitted[3], 1e-15);
+}
+
+// Four points by hand: x = 4, 5, 6, 7 and psi_e = 1, 3, 2, 4 give Sxx = 5, Sxy = 4, so
+// b = 0.8 and a = 2.5 - 0.8 x 5.5 = -1.9; residuals -0.3, 0.9, -0.9, 0.3, SSR = 1.8, s^2 = 0.9
+// (dof 2), se_b = sqrt(0.9/5), se_a = sqrt(0.9 (1/4 + 5.5^2/5)) = sqrt(5.67),
+// cov(a, b) = -mean(x) s^2/Sxx = -0.99, so corr = -0.99 / (sqrt(0.18) sqrt(5.67)).
+// Tolerances: Ceres stops when the cost changes by less than function_tolerance (1e-15) of
+// itself, i.e. within 1e-15 x cost (0.9 = SSR/2) of the minimum; the cost rises as
+// (1/2) d^T J^T J d with J^T J = [[4, 22], [22, 126]], smallest eigenvalue
+// (130 - sqrt(130^2 - 4 x 20))/2 = 0.154, so the coefficients can sit
+// |d| <= sqrt(2 x 1e-15 x 0.9 / 0.154) = 1.1e-7 off, and a residual (1 x da + 5 x db) 6.6e-7.
+// The SSR and the standard errors are second order in d: 1e-9.
+TEST(Fits, PsiELineAgainstAHandComputation) {
+    const auto r = fit::fit_psi_e({{4, 1}, {5, 3}, {6, 2}, {7, 4}});
+    EXPECT_NEAR(r.coefficients[1], 0.8, 1.1e-7);
+    EXPECT_NEAR(r.coefficients[0], -1.9, 1.1e-7);
+    EXPECT_NEAR(r.std_errors[1], std::sqrt(0.18), 1e-9);
+    EXPECT_NEAR(r.std_errors[0], std::sqrt(5.67), 1e-9);
+    EXPECT_NEAR(r.ssr, 1.8, 1e-9);
+    EXPECT_NEAR(r.residual_std, std::sqrt(0.9), 1e-9);
+    EXPECT_NEAR(fit::correlation(r, 0, 1), -0.99 / (std::sqrt(0.18) * std::sqrt(5.67)), 1e-9);
+    EXPECT_NEAR(r.residuals[1], 0.9, 6.6e-7);
+    // The published line 0.116 + 0.0281 x at x = 4..7 leaves 1 - 0.2284, 3 - 0.2565, ...
+    double ssr_pub = 0;
+    for (int i = 0; i < 4; ++i) {
+        const double y[4] = {1, 3, 2, 4};
+        const double e = y[i] - (0.116 + 0.0281 * (4 + i));
+        ssr_pub += e * e;
+    }
+    EXPECT_NEAR(r.rms_published, std::sqrt(ssr_pub / 4), 1e-12);
+}
+
+// Eq. 21 through three exact points of 2 N^-1 plus one: p N^q with N = 1, 2, 4 and
+// alpha_0 = 2, 1, 0.5 is exactly p = 2, q = -1 (log alpha_0 = log 2 - log N).
+TEST(Fits, PowerLawThroughExactPoints) {
+    const auto r = fit::fit_alpha0({{1, 2.0}, {2, 1.0}, {4, 0.5}, {8, 0.25}});
+    EXPECT_NEAR(r.coefficients[0], 2.0, 1e-8);
+    EXPECT_NEAR(r.coefficients[1], -1.0, 1e-8);
+    EXPECT_LT(r.rms, 1e-9);
 }
 
 TEST(Fits, NoiselessDataAreFittedExactly) {

@@ -57,12 +57,17 @@ TEST(PublishedFit, ResultsAreFiniteAndSane) {
         // match the points at least as well: SSR(refit) <= SSR(published).
         EXPECT_LE(f->rms, f->rms_published + 1e-12);
     }
-    // Each per-case psi_e inverted from Eq. 18 reproduces that case's measured run-up exactly.
+    // Each per-case psi_e inverted from Eq. 18 reproduces that case's measured run-up exactly,
+    // with Eq. 18 and Eq. 20 typed out here (kappa_f 1.0, kappa_o 2.5, B 0.7):
+    // h_r/h_f = sqrt((1 + (1 - psi_e)(N^2 + 2)) / ((psi_e/psi_m) 0.7 x 2.5)),
+    // psi_m = (0.26 + 0.0388 N)(1 + 0.11 (70/d - 4.375)).
     for (size_t i = 0; i < r.cases.size(); ++i) {
-        const auto& d = r.derived[i];
-        const double pe = d.psi_e_inverted;
-        EXPECT_NEAR(jet::runup_ratio(r.cases[i].froude, pe, jet::psi_u(pe, d.psi_m_eq20)),
-                    d.runup_meas, 1e-9);
+        const auto& c = r.cases[i];
+        const double pe = r.derived[i].psi_e_inverted, n = c.froude;
+        const double pm = (0.26 + 0.0388 * n) * (1 + 0.11 * (70.0 / c.diameter_mm - 4.375));
+        const double hr = std::sqrt((1 + (1 - pe) * (n * n + 2)) / (pe / pm * 0.7 * 2.5));
+        EXPECT_NEAR(hr, c.runup_r1 / c.h_f, 1e-9) << c.label;
+        EXPECT_NEAR(r.derived[i].psi_m_eq20, pm, 1e-12) << c.label;
         EXPECT_GT(pe, 0.0);
         EXPECT_LT(pe, 1.0);  // an energy reduction coefficient
     }
@@ -83,8 +88,8 @@ TEST(PublishedFit, ResultsAreFiniteAndSane) {
 TEST(PublishedFit, Alpha0AtFroudeSixIsNearEq21) {
     if (!tables_present()) GTEST_SKIP() << "reference tables not written yet";
     const auto r = run(0.5);
-    const double fitted = jet::alpha0_form(r.alpha0.coefficients.data(), 6.0);
-    const double eq21 = jet::alpha0(6.0);
+    const double fitted = r.alpha0.coefficients[0] * std::pow(6.0, r.alpha0.coefficients[1]);
+    const double eq21 = 9.3 * std::pow(6.0, -1.9);
     EXPECT_NEAR(eq21, 0.3090, 1e-4);
     double lo = 1e9, hi = -1e9;
     int local = 0;
@@ -99,6 +104,29 @@ TEST(PublishedFit, Alpha0AtFroudeSixIsNearEq21) {
     EXPECT_LE(fitted, hi);
     EXPECT_GT(fitted / eq21, 1.0 / 3.0);
     EXPECT_LT(fitted / eq21, 3.0);
+}
+
+// One case by hand, 10 mm at 35 deg (Table 3: u 3.78 m/s, h 0.050 m, N_Fr 5.98; Table 6 R1
+// 213.80 N; Table 7 R1 0.260 m), phi_f 0.5:
+//   alpha_meas = (213.80/0.3) / (0.5 x 2650 x 3.78^2 x 0.050) = 712.667 / 946.607 = 0.75286;
+//   psi_m (Eq. 20, S_B/delta 7) = (0.26 + 0.0388 x 5.98)(1 + 0.11 x 2.625) = 0.634096;
+//   Eq. 9 with alpha_0 = 0: 1 - 0.634096 + 1/(2 x 5.98^2) = 0.379886;
+//   psi_e from Eq. 18 squared (linear in psi_e): (1 + N^2 + 2) / (R^2 B kappa_o / psi_m + N^2 + 2)
+//   with R = 0.260/0.050 = 5.2: 38.7604 / (27.04 x 1.75 / 0.634096 + 37.7604) = 0.344885.
+TEST(PublishedFit, OneCaseByHand) {
+    if (!tables_present()) GTEST_SKIP() << "reference tables not written yet";
+    const auto r = run(0.5);
+    size_t k = r.cases.size();
+    for (size_t i = 0; i < r.cases.size(); ++i)
+        if (r.cases[i].diameter_mm == 10 && r.cases[i].slope_deg == 35) k = i;
+    ASSERT_LT(k, r.cases.size());
+    const auto& d = r.derived[k];
+    EXPECT_NEAR(d.alpha_meas, (213.80 / 0.3) / (0.5 * 2650 * 3.78 * 3.78 * 0.050), 1e-12);
+    EXPECT_NEAR(d.alpha_meas, 0.75286, 1e-5);
+    EXPECT_NEAR(d.psi_m_eq20, 0.634096, 1e-6);
+    EXPECT_NEAR(d.alpha_no_alpha0, 0.379886, 1e-6);
+    EXPECT_NEAR(d.alpha0_err, 0.75286 - 0.379886, 1e-5);
+    EXPECT_NEAR(d.psi_e_inverted, 0.344885, 1e-6);
 }
 
 // rho_f = phi_f rho_s enters alpha_meas as 1/phi_f, exactly.
