@@ -237,4 +237,79 @@ TEST(ClaimMetrics, SpeciesShareOnR2AndStaticShareTrend) {
               st::kPass);
 }
 
+// The project's claims.csv on values chosen per summary metric: each claim reads its own
+// quantity (through its alias) and shows it, or the difference/ratio written beside it.
+TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
+    const auto claims =
+        bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
+    Cases c;
+    put(c, "mono-d10-a35-free",
+        {{"E_k_max_frac", 0.301},
+         {"ts_E_p_final_frac", 0.002},
+         {"E_d_pp_final_frac", 0.118},
+         {"E_d_pf_final_frac", 0.392}});
+    put(c, "mono-d10-a35-baffle",
+        {{"E_k_max_frac", 0.180},
+         {"E_d_pp_final_frac", 0.428},
+         {"E_d_pf_final_frac", 0.309},
+         {"E_d_pb_final_frac", 0.015},
+         {"t_runup_start", 0.861},
+         {"t_runup_peak", 1.251}});
+    const double dyn[4] = {0.7, 0.8, 0.9, 0.95};
+    int k = 0;
+    for (const char* n :
+         {"mono-d7-a25-baffle", "mono-d7-a45-baffle", "mono-d16-a25-baffle", "mono-d16-a45-baffle"})
+        put(c, n, {{"ts_impulse_R1", 10.0}, {"ts_impulse_R1_dynamic", 10.0 * dyn[k++]}});
+    c["mono-d7-a25-baffle"].summary["static_share_R1_at_peak"] = 0.55;
+    c["mono-d16-a25-baffle"].summary["static_share_R1_at_peak"] = 0.04;
+    const double share[4] = {0.3, 0.45, 0.6, 0.7};
+    k = 0;
+    for (const char* n :
+         {"bi-psd2-a45-baffle", "bi-psd4-a45-baffle", "bi-psd5-a45-baffle", "bi-psd6-a45-baffle"})
+        put(c, n, {{"share_d16_R1_at_peak", share[k++]}});
+    // alpha_dyn 1.5 at N_Fr 4 for 12.5, 14, 16 mm at 25 deg: 1.5 / (1 + 1/32) against Armanini.
+    for (const char* stem : {"mono-d12.5-a25", "mono-d14-a25", "mono-d16-a25"}) {
+        c[std::string(stem) + "-baffle"].state = "ok";
+        c[std::string(stem) + "-baffle"].summary["F_R1_peak"] =
+            force_for_alpha(1.5, 0.55, 2.5, 0.04);
+        free_case(c, stem, 4.0, 2.5, 0.04);
+    }
+    put(c, "mono-d7-a35-baffle", {{"F_R1_peak", 160.0}});
+    c["mono-d16-a35-baffle"].state = "ok";
+    c["mono-d16-a35-baffle"].summary["F_R1_peak"] = 250.0;
+    // 16 mm 25 deg carries the alpha_dyn above; 7 mm 25 deg 1.75 times less (Fig. 5a ratio).
+    c["mono-d7-a25-baffle"].summary["F_R1_peak"] = force_for_alpha(1.5, 0.55, 2.5, 0.04) / 1.75;
+    const std::map<std::string, double> want = {
+        {"fig2_free_Ek_peak energy_Ek_peak_frac", 0.301},
+        {"fig2_free_Ep_final energy_Ep_final_frac", 0.002},
+        {"fig2_free_Ed_pp_final energy_Ed_pp_final_frac", 0.118},
+        {"fig2_free_Ed_pf_final energy_Ed_pf_final_frac", 0.392},
+        {"fig2_baffle_Ek_peak_drop energy_Ek_peak_frac_drop", 0.301 - 0.180},
+        {"fig2_baffle_Ed_pp_final energy_Ed_pp_final_frac", 0.428},
+        {"fig2_baffle_Ed_pf_final energy_Ed_pf_final_frac", 0.309},
+        {"fig2_baffle_Ed_pb_final energy_Ed_pb_final_frac", 0.015},
+        {"fig9_runup_start_time runup_start_time", 0.861},
+        {"fig9_runup_peak_time runup_peak_time", 1.251},
+        {"fig6_static_share_d7_a25 static_share_R1_at_peak", 0.55},
+        {"fig6_static_share_d16_a25 static_share_R1_at_peak", 0.04},
+        {"fig6_dynamic_dominant dynamic_share_R1_impulse", 0.7},  // nearest the bound 0.5
+        {"fig8_psd2_fine_dominates force_species16_share_R1_at_peak", 0.3},
+        {"fig8_psd4_fine_dominates force_species16_share_R1_at_peak", 0.45},
+        {"fig8_psd5_coarse_dominates force_species16_share_R1_at_peak", 0.6},
+        {"fig8_psd6_fine_considerable force_species8_share_R1_at_peak", 1 - 0.7},
+        {"alpha_dyn_over_armanini_a25 alpha_dyn_over_armanini", 1.5 / (1 + 1.0 / 32)},
+        {"fig4_large_vs_small_peak force_R1_peak_ratio_d16_over_d7", 250.0 / 160.0},
+        {"fig5a_d16_over_d7_a25 force_R1_peak_ratio_d16_over_d7", 1.75}};
+    std::map<std::string, Row> rows;
+    for (const auto& r : bb::report::claim_rows(claims, c, {}, nullptr)) rows[r.key] = r;
+    for (const auto& [key, value] : want) {
+        ASSERT_TRUE(rows.count(key)) << key;
+        const Row& r = rows.at(key);
+        EXPECT_TRUE(r.status == st::kPass || r.status == st::kFail) << key << ": " << r.status;
+        ASSERT_TRUE(r.ours.has_value()) << key;
+        EXPECT_NEAR(*r.ours, value, 1e-9) << key;
+        EXPECT_FALSE(r.tolerance_reason.empty()) << key;
+    }
+}
+
 }  // namespace
