@@ -312,4 +312,53 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
     }
 }
 
+// The project's claims over all 30 monodisperse pairs, on values that rise case by case
+// (k = 0..29 in catalog order): each aggregate shows the value its comparison makes the worst.
+TEST(ClaimMetrics, ProjectClaimsOverAllMonoPairs) {
+    const auto claims =
+        bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
+    Cases c;
+    int k = 0;
+    for (const auto& s : bb::report::catalog()) {
+        if (s.family != "mono" || s.variant != "baffle") continue;
+        // increase of E_d^{p-p} 0.05 + 0.01 k, decrease of E_d^{p-f} 0.02 + 0.005 k,
+        // E_d^{p-b} peak 0.006 + 0.0005 k, R2/R1 peak 0.30 + 0.005 k.
+        put(c, s.name(),
+            {{"E_d_pp_final_frac", 0.15 + 0.01 * k},
+             {"E_d_pf_final_frac", 0.38 - 0.005 * k},
+             {"ts_E_d_pb_peak_frac", 0.006 + 0.0005 * k},
+             {"F_R1_peak", 200.0},
+             {"F_R2_peak", 200.0 * (0.30 + 0.005 * k)}});
+        put(c, s.stem() + "-free", {{"E_d_pp_final_frac", 0.10}, {"E_d_pf_final_frac", 0.40}});
+        ++k;
+    }
+    ASSERT_EQ(k, 30);
+    const std::map<std::string, double> want = {
+        {"fig3_Ed_pf_decrease_max energy_Ed_pf_decrease_max", 0.02 + 0.005 * 29},
+        {"fig3_Ed_pf_decrease_sign energy_Ed_pf_decrease", 0.02},  // the smallest, nearest 0.005
+        {"fig3_Ed_pp_increase_min energy_Ed_pp_increase_min", 0.05},
+        {"fig3_Ed_pp_increase_max energy_Ed_pp_increase_max", 0.05 + 0.01 * 29},
+        // every pair in [0.045, 0.45]: 0.05 is 0.005 from its end, 0.34 is 0.11 from its end
+        {"fig3_Ed_pp_increase_range energy_Ed_pp_increase", 0.05},
+        // every case in [0.0025, 0.0275]: 0.006 is 0.0035 from its end, 0.0205 is 0.007 from its
+        {"fig3_Ed_pb_range energy_Ed_pb_peak_frac", 0.006},
+        {"fig5b_R2_over_R1 force_R2_over_R1_peak", 0.30 + 0.005 * 29}};
+    std::map<std::string, Row> rows;
+    for (const auto& r : bb::report::claim_rows(claims, c, {}, nullptr)) rows[r.key] = r;
+    for (const auto& [key, value] : want) {
+        ASSERT_TRUE(rows.count(key)) << key;
+        const Row& r = rows.at(key);
+        EXPECT_TRUE(r.status == st::kPass || r.status == st::kFail) << key << ": " << r.status;
+        ASSERT_TRUE(r.ours.has_value()) << key;
+        EXPECT_NEAR(*r.ours, value, 1e-12) << key;
+    }
+    // With the bands of claims.csv: the pb peaks 0.006-0.0205 lie in [0.0025, 0.0275], the
+    // largest R2/R1 0.445 is below 0.5, the pp increase 0.05-0.34 inside [0.045, 0.45].
+    EXPECT_EQ(rows.at("fig3_Ed_pb_range energy_Ed_pb_peak_frac").status, st::kPass);
+    EXPECT_EQ(rows.at("fig5b_R2_over_R1 force_R2_over_R1_peak").status, st::kPass);
+    EXPECT_EQ(rows.at("fig3_Ed_pp_increase_range energy_Ed_pp_increase").status, st::kPass);
+    // The largest E_d^{p-p} increase 0.34 is outside [0.35, 0.45].
+    EXPECT_EQ(rows.at("fig3_Ed_pp_increase_max energy_Ed_pp_increase_max").status, st::kFail);
+}
+
 }  // namespace
