@@ -238,7 +238,9 @@ std::vector<Row> claim_rows(const std::vector<std::map<std::string, std::string>
         if (!e) e = generic_claim_metric(in);
         if (cmp == "none" && !e->model) {
             // Shown for the reader; the claim has no criterion the report could judge.
-            row.ours = e->values.empty() ? e->shown : std::optional(e->values.front());
+            row.ours = e->values.empty()
+                           ? e->shown
+                           : std::optional(*std::min_element(e->values.begin(), e->values.end()));
             set_status(row, status::kNotJudged,
                        "not judged: " + row.tolerance_reason +
                            (e->detail.empty() ? "" : "; " + e->detail));
