@@ -242,7 +242,7 @@ std::vector<Row> claim_rows(const std::vector<std::map<std::string, std::string>
                            ? e->shown
                            : std::optional(*std::min_element(e->values.begin(), e->values.end()));
             set_status(row, status::kNotJudged,
-                       "not judged: " + row.tolerance_reason +
+                       "shown, not judged (why: the band's reason)" +
                            (e->detail.empty() ? "" : "; " + e->detail));
         } else if (row.group == kModelGroup) {
             e->model = true;
