@@ -237,11 +237,31 @@ TEST(ClaimMetrics, SpeciesShareOnR2AndStaticShareTrend) {
               st::kPass);
 }
 
+// The project's claims.csv judged on `c`: every row of `want` is judged (pass or fail), with
+// the band's reason, and shows the value given (1e-9: the values are a few operations deep).
+std::map<std::string, Row> project_claims_show(const Cases& c,
+                                               const std::map<std::string, double>& want) {
+    const auto claims =
+        bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
+    std::map<std::string, Row> rows;
+    for (const auto& r : bb::report::claim_rows(claims, c, {}, nullptr)) rows[r.key] = r;
+    for (const auto& [key, value] : want) {
+        EXPECT_TRUE(rows.count(key)) << key;
+        if (!rows.count(key)) continue;
+        const Row& r = rows.at(key);
+        EXPECT_TRUE(r.status == st::kPass || r.status == st::kFail) << key << ": " << r.status;
+        EXPECT_TRUE(r.ours.has_value()) << key;
+        if (r.ours) {
+            EXPECT_NEAR(*r.ours, value, 1e-9) << key;
+        }
+        EXPECT_FALSE(r.tolerance_reason.empty()) << key;
+    }
+    return rows;
+}
+
 // The project's claims.csv on values chosen per summary metric: each claim reads its own
 // quantity (through its alias) and shows it, or the difference/ratio written beside it.
 TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
-    const auto claims =
-        bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
     Cases c;
     put(c, "mono-d10-a35-free",
         {{"E_k_max_frac", 0.301},
@@ -300,23 +320,12 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
         {"alpha_dyn_over_armanini_a25 alpha_dyn_over_armanini", 1.5 / (1 + 1.0 / 32)},
         {"fig4_large_vs_small_peak force_R1_peak_ratio_d16_over_d7", 250.0 / 160.0},
         {"fig5a_d16_over_d7_a25 force_R1_peak_ratio_d16_over_d7", 1.75}};
-    std::map<std::string, Row> rows;
-    for (const auto& r : bb::report::claim_rows(claims, c, {}, nullptr)) rows[r.key] = r;
-    for (const auto& [key, value] : want) {
-        ASSERT_TRUE(rows.count(key)) << key;
-        const Row& r = rows.at(key);
-        EXPECT_TRUE(r.status == st::kPass || r.status == st::kFail) << key << ": " << r.status;
-        ASSERT_TRUE(r.ours.has_value()) << key;
-        EXPECT_NEAR(*r.ours, value, 1e-9) << key;
-        EXPECT_FALSE(r.tolerance_reason.empty()) << key;
-    }
+    project_claims_show(c, want);
 }
 
 // The project's claims over all 30 monodisperse pairs, on values that rise case by case
 // (k = 0..29 in catalog order): each aggregate shows the value its comparison makes the worst.
 TEST(ClaimMetrics, ProjectClaimsOverAllMonoPairs) {
-    const auto claims =
-        bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
     Cases c;
     int k = 0;
     for (const auto& s : bb::report::catalog()) {
@@ -343,15 +352,7 @@ TEST(ClaimMetrics, ProjectClaimsOverAllMonoPairs) {
         // every case in [0.0025, 0.0275]: 0.006 is 0.0035 from its end, 0.0205 is 0.007 from its
         {"fig3_Ed_pb_range energy_Ed_pb_peak_frac", 0.006},
         {"fig5b_R2_over_R1 force_R2_over_R1_peak", 0.30 + 0.005 * 29}};
-    std::map<std::string, Row> rows;
-    for (const auto& r : bb::report::claim_rows(claims, c, {}, nullptr)) rows[r.key] = r;
-    for (const auto& [key, value] : want) {
-        ASSERT_TRUE(rows.count(key)) << key;
-        const Row& r = rows.at(key);
-        EXPECT_TRUE(r.status == st::kPass || r.status == st::kFail) << key << ": " << r.status;
-        ASSERT_TRUE(r.ours.has_value()) << key;
-        EXPECT_NEAR(*r.ours, value, 1e-12) << key;
-    }
+    const auto rows = project_claims_show(c, want);
     // With the bands of claims.csv: the pb peaks 0.006-0.0205 lie in [0.0025, 0.0275], the
     // largest R2/R1 0.445 is below 0.5, the pp increase 0.05-0.34 inside [0.045, 0.45].
     EXPECT_EQ(rows.at("fig3_Ed_pb_range energy_Ed_pb_peak_frac").status, st::kPass);
