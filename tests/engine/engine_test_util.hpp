@@ -3,7 +3,8 @@
 // independent high-accuracy (RK4, tiny steps) integration of the 1-D Hertz + EDEM-damping ODE
 //     m* δ'' = −(4/3) E* sqrt(R*) δ^{3/2} − γ(δ) δ',   γ(δ) = −2 sqrt(5/6) β sqrt(2 E* sqrt(R* δ)
 //     m*)
-// written here from DESIGN.md §2, not from the engine.
+// written here from the contact law of engine/README.md (paper Appendix Eq. 22), not from the
+// engine.
 #include <cmath>
 #include <cstdint>
 #include <numbers>

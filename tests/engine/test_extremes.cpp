@@ -2,7 +2,7 @@
 // a Δt sweep across the Rayleigh limit (and a forced run past the contact's stability limit), the
 // 8:1 mass ratio of the 8/16 mm mixes, restitution near 1 and near 0, frictionless contacts and
 // impact speeds far above the paper's 4.7 m/s. References are the Hertz closed forms and the RK4
-// ODE of engine_test_util.hpp; material constants are Table 1 (DESIGN.md §1).
+// ODE of engine_test_util.hpp; material constants are the paper's Table 1.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,12 +29,12 @@ const Material kFlume{"flume", 2800, 71e9, 0.2};
 const PairInput kGrainGrain{0.5, 0.7, 0.06};
 const PairInput kGrainFlume{0.5, 0.364, 0.01};
 
-// E* written from DESIGN.md §2 (not the engine's function).
+// E* written from engine/README.md, "Contact law" (not the engine's function).
 double estar(const Material& a, const Material& b) {
     return 1.0 / ((1 - a.poisson * a.poisson) / a.young + (1 - b.poisson * b.poisson) / b.young);
 }
 double mass_of(double r, const Material& m) { return sphere_mass(r, m.density); }
-// T_R = π R sqrt(ρ/G) / (0.1631 ν + 0.8766), G = E / (2(1+ν)) (DESIGN.md §2).
+// T_R = π R sqrt(ρ/G) / (0.1631 ν + 0.8766), G = E / (2(1+ν)) (engine/README.md, "Contact law").
 double rayleigh(double r, const Material& m) {
     const double g = m.young / (2 * (1 + m.poisson));
     return kPi * r * std::sqrt(m.density / g) / (0.1631 * m.poisson + 0.8766);

@@ -34,8 +34,8 @@ TEST(HertzKernel, ElasticForceAndEnergy) {
     Vec3 xi{};
     bb::engine::StepDissipation diss;
     double el = 0;
-    const auto cf = bb::engine::hertz_mindlin<true>(P, Vec3{1, 0, 0}, d, rs, 1e-3, Vec3{}, xi, 1e-6,
-                                                    &diss, &el);
+    const auto cf = bb::engine::HertzMindlin::force<true>(P, Vec3{1, 0, 0}, d, rs, 1e-3, Vec3{}, xi,
+                                                          1e-6, &diss, &el);
     // Only round-off separates the two ways of writing the same product: 8 ulp.
     EXPECT_NEAR(cf.force.x, 4.0 / 3.0 * es * std::sqrt(rs) * std::pow(d, 1.5), 8e-16 * cf.force.x);
     EXPECT_NEAR(el, 8.0 / 15.0 * es * std::sqrt(rs) * std::pow(d, 2.5), 8e-16 * el);
@@ -67,15 +67,15 @@ TEST(HertzKernel, TangentialSpringEnergyIsBooked) {
     Vec3 xi{};
     bb::engine::StepDissipation diss1, diss2;
     double el1 = 0, el2 = 0;
-    const auto c1 =
-        bb::engine::hertz_mindlin<true>(P, n, d1, rs, ms, Vec3{0, 0.1, 0}, xi, dt, &diss1, &el1);
+    const auto c1 = bb::engine::HertzMindlin::force<true>(P, n, d1, rs, ms, Vec3{0, 0.1, 0}, xi, dt,
+                                                          &diss1, &el1);
     ASSERT_FALSE(c1.sliding);
     const double xi2 = dot(xi, xi);
     // The overlap grows from d1 to d2 in this step: the normal relative velocity that does so
     // is v_n = −(d2 − d1)/Δt (δ' = −v_n). The kernel books the stiffness change of the spring
     // from δ_prev = δ + v_n Δt, which this makes exact. (e = 1: no normal damping.)
-    bb::engine::hertz_mindlin<true>(P, n, d2, rs, ms, Vec3{-(d2 - d1) / dt, 0, 0}, xi, dt, &diss2,
-                                    &el2);
+    bb::engine::HertzMindlin::force<true>(P, n, d2, rs, ms, Vec3{-(d2 - d1) / dt, 0, 0}, xi, dt,
+                                          &diss2, &el2);
     const double et1 = el1 - normal_energy(d1), et2 = el2 - normal_energy(d2);
     const double st1 = 8 * P.g_star * std::sqrt(rs * d1), st2 = 8 * P.g_star * std::sqrt(rs * d2);
     std::printf("[kernel] ΔE_s,t = %.4e J, ½ΔS_t|ξ|² = %.4e J, ΔE_d,t = %.4e J\n", et2 - et1,

@@ -15,7 +15,7 @@ namespace {
 
 // Sphere (radius kR, mass m) on a rigid plane of the same material: normal Hertz + EDEM damping,
 // tangential incremental Mindlin spring ξ' = u with S_t = 8 G* sqrt(R δ), damping
-// γ_t = γ_n sqrt(4 G*/E*), contact-point slip u = v − l ω, l = R − δ/2 (DESIGN.md §2), Coulomb
+// γ_t = γ_n sqrt(4 G*/E*), contact-point slip u = v − l ω, l = R − δ/2 (engine/README.md), Coulomb
 // cap μ max(F_n, 0) with the spring reset to carry the capped force (ξ = −F_t/S_t, applied after
 // each tiny step). max_ratio reports the largest |F_t|/μF_n over 0.1 t_c … 0.8 t_c
 // (at entry and exit F_n → 0 faster than the damping term, so every contact micro-slips there).

@@ -1,7 +1,12 @@
 #pragma once
-// The contact law: Hertz–Mindlin (no slip) with EDEM-style damping, Coulomb friction and EDEM
-// type-A rolling friction (DESIGN.md §2; paper Appendix Eqs. 22–24). Small pure functions, used by
-// the one templated neighbour loop in simulation.cpp and directly by the unit tests.
+// The contact law and the one contact evaluation every contact goes through (engine/README.md,
+// "Contact law"; paper Appendix Eqs. 22–24).
+//
+// A contact law is a small struct with one pure force function, `Law::force<Ledger>(...)`
+// (HertzMindlin below): the force loop (force_loop.cpp) takes the law as a template parameter and
+// adds what every contact needs around it (torques, type-A rolling friction, energy booking) in
+// one function for particle–particle and particle–wall contacts alike. Terms a scene does not use
+// (rolling at μ_r = 0, the ledger) are template switches, compiled out.
 //
 // Sign conventions: n is the unit vector from the partner (particle j or the wall) to particle i;
 // δ > 0 is the overlap; v_rel is the velocity of i's contact point relative to the partner's.
@@ -56,60 +61,62 @@ inline Vec3 rotate_into_plane(const Vec3& xi, const Vec3& n) {
     return (xi - hn * n) * scale;
 }
 
-// One Hertz–Mindlin contact evaluation. Updates the tangential spring `xi` in place.
-// With Ledger = true, also books the energy this contact dissipates over dt into `diss` and its
-// stored elastic energy into `elastic`.
-template <bool Ledger>
-inline ContactForce hertz_mindlin(const PairConstants& P, const Vec3& n, double delta,
-                                  double r_star, double m_star, const Vec3& v_rel, Vec3& xi,
-                                  double dt, StepDissipation* diss = nullptr,
-                                  double* elastic = nullptr) {
-    ContactForce out;
-    const double srd = std::sqrt(r_star * delta);
-    const double sn = 2.0 * P.e_star * srd;
-    const double fn_el = (2.0 / 3.0) * sn * delta;  // = (4/3) E* sqrt(R*) δ^{3/2}
-    const double gamma_n = P.damp * std::sqrt(sn * m_star);
-    const double vn = dot(v_rel, n);
-    const Vec3 vt = v_rel - vn * n;
-    const double fn = fn_el - gamma_n * vn;
+// The Hertz–Mindlin (no-slip) law with EDEM damping and Coulomb friction. force<Ledger>()
+// updates the tangential spring `xi` in place and returns the contact force on i. With
+// Ledger = true it also adds the energy this contact dissipates over dt to `diss` and its stored
+// elastic energy to `elastic`.
+struct HertzMindlin {
+    template <bool Ledger>
+    static ContactForce force(const PairConstants& P, const Vec3& n, double delta, double r_star,
+                              double m_star, const Vec3& v_rel, Vec3& xi, double dt,
+                              StepDissipation* diss = nullptr, double* elastic = nullptr) {
+        ContactForce out;
+        const double srd = std::sqrt(r_star * delta);
+        const double sn = 2.0 * P.e_star * srd;
+        const double fn_el = (2.0 / 3.0) * sn * delta;  // = (4/3) E* sqrt(R*) δ^{3/2}
+        const double gamma_n = P.damp * std::sqrt(sn * m_star);
+        const double vn = dot(v_rel, n);
+        const Vec3 vt = v_rel - vn * n;
+        const double fn = fn_el - gamma_n * vn;
 
-    const double st = 8.0 * P.g_star * srd;
-    const double gamma_t = gamma_n * P.tdamp_ratio;
-    Vec3 x = rotate_into_plane(xi, n);
-    double u_before = 0;
-    if constexpr (Ledger) {
-        // The spring energy booked last step used last step's stiffness S_t(δ_prev), with
-        // δ_prev = δ + v_n Δt (dδ/dt = −v_n): the incremental Mindlin spring is not a
-        // potential, and the energy its stiffness change adds or removes is work the contact
-        // does. Using S_t(δ_prev) books it here, so the ledger closes to O(Δt²).
-        const double delta_prev = delta + vn * dt;
-        const double st_prev =
-            delta_prev > 0 ? 8.0 * P.g_star * std::sqrt(r_star * delta_prev) : 0.0;
-        u_before = 0.5 * st_prev * dot(x, x);
+        const double st = 8.0 * P.g_star * srd;
+        const double gamma_t = gamma_n * P.tdamp_ratio;
+        Vec3 x = rotate_into_plane(xi, n);
+        double u_before = 0;
+        if constexpr (Ledger) {
+            // The spring energy booked last step used last step's stiffness S_t(δ_prev), with
+            // δ_prev = δ + v_n Δt (dδ/dt = −v_n): the incremental Mindlin spring is not a
+            // potential, and the energy its stiffness change adds or removes is work the contact
+            // does. Using S_t(δ_prev) books it here, so the ledger closes to O(Δt²).
+            const double delta_prev = delta + vn * dt;
+            const double st_prev =
+                delta_prev > 0 ? 8.0 * P.g_star * std::sqrt(r_star * delta_prev) : 0.0;
+            u_before = 0.5 * st_prev * dot(x, x);
+        }
+        x += vt * dt;
+        Vec3 ft = -st * x - gamma_t * vt;
+        const double fn_pos = std::max(fn, 0.0);
+        const double cap = P.friction * fn_pos;
+        const double ft2 = dot(ft, ft);
+        if (ft2 > cap * cap) {
+            out.sliding = true;
+            if (ft2 > 0) ft *= cap / std::sqrt(ft2);
+            x = (st > 0) ? ft * (-1.0 / st) : Vec3{};
+        }
+        xi = x;
+        out.tangential = ft;
+        out.force = fn * n + ft;
+        out.fn = fn_pos;
+        if constexpr (Ledger) {
+            diss->normal += gamma_n * vn * vn * dt;
+            // Work done against the tangential force minus what the spring stored: damping + slip.
+            const double u_after = 0.5 * st * dot(x, x);
+            diss->tangential += -dot(ft, vt) * dt - (u_after - u_before);
+            *elastic += 0.4 * fn_el * delta + u_after;  // (8/15)E*√R* δ^{5/2} = (2/5) F_el δ
+        }
+        return out;
     }
-    x += vt * dt;
-    Vec3 ft = -st * x - gamma_t * vt;
-    const double fn_pos = std::max(fn, 0.0);
-    const double cap = P.friction * fn_pos;
-    const double ft2 = dot(ft, ft);
-    if (ft2 > cap * cap) {
-        out.sliding = true;
-        if (ft2 > 0) ft *= cap / std::sqrt(ft2);
-        x = (st > 0) ? ft * (-1.0 / st) : Vec3{};
-    }
-    xi = x;
-    out.tangential = ft;
-    out.force = fn * n + ft;
-    out.fn = fn_pos;
-    if constexpr (Ledger) {
-        diss->normal += gamma_n * vn * vn * dt;
-        // Work done against the tangential force minus what the spring stored: damping + slip.
-        const double u_after = 0.5 * st * dot(x, x);
-        diss->tangential += -dot(ft, vt) * dt - (u_after - u_before);
-        *elastic += 0.4 * fn_el * delta + u_after;  // (8/15)E*√R* δ^{5/2} = (2/5) F_el δ
-    }
-    return out;
-}
+};
 
 // Most contacts one sphere can have at once (kissing number): the rolling-torque limiter below.
 inline constexpr double kMaxContactsPerSphere = 12;

@@ -1,6 +1,7 @@
 #pragma once
 // Materials and the material-pair table (kept apart from particles, one entry per pair).
-// Effective constants follow DESIGN.md §2 (Hertz–Mindlin no-slip with EDEM damping):
+// Effective constants of the contact law (engine/README.md, "Contact law"; Hertz–Mindlin no-slip
+// with EDEM damping, paper Appendix Eqs. 22–23):
 //   1/E* = (1-ν1²)/E1 + (1-ν2²)/E2,   1/G* = 2(2-ν1)(1+ν1)/E1 + 2(2-ν2)(1+ν2)/E2,
 //   β = ln e / sqrt(ln² e + π²)  (negative for e < 1; β = 0 for e = 1).
 #include <string>

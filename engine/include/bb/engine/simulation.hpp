@@ -1,23 +1,21 @@
 #pragma once
-// The DEM simulation: particles, walls, boundaries, neighbour search and the integrator.
-//
-// Integration: velocity Verlet at fixed Δt (half kick, drift, forces at the new positions using
-// the half-step velocities for damping, half kick) — the scheme LAMMPS uses for granular runs.
-// Neighbour search: linked cells + Verlet skin; rebuilt when any particle has moved more than
-// half the skin since the last build (or the walls/particles changed). Particles are sorted by
-// cell at every rebuild (memory locality). The contact history (tangential springs) lives in the
-// neighbour list and is carried across rebuilds and across the periodic boundary.
-//
-// Threads: the force loop runs over a FIXED number of particle chunks (independent of the thread
-// count); forces on a partner in another chunk are buffered and added in chunk order after the
-// loop. Summation order therefore never depends on the number of threads: results are bitwise
-// identical for 1, 2 or more threads.
-#include <array>
+// The DEM simulation (engine/README.md): particles, walls, boundaries, neighbour search and the
+// integrator, put together. One step is
+//     kick_drift (integrator.hpp) -> move walls -> [neighbour build] -> forces (force_loop.hpp)
+//     -> half_kick -> watchdogs,
+// where the neighbour build (when a particle or a moving wall has gone half the skin, or the
+// scene changed) deletes the particles past the outlet (boundaries.hpp), wraps the periodic
+// direction, sorts the particles by cell, rebuilds the half list with its springs
+// (neighbor_list.hpp) and the wall-contact slots.
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "bb/engine/boundaries.hpp"
+#include "bb/engine/energy_ledger.hpp"
+#include "bb/engine/force_loop.hpp"
 #include "bb/engine/materials.hpp"
+#include "bb/engine/neighbor_list.hpp"
 #include "bb/engine/particles.hpp"
 #include "bb/engine/vec3.hpp"
 #include "bb/engine/walls.hpp"
@@ -59,20 +57,6 @@ struct SimulationConfig {
     int parallel_min_particles = 2048;
 };
 
-struct EnergyLedger {
-    std::vector<std::string> class_names;  // [0] particle-particle, then one per wall tag
-    std::vector<double> normal, tangential, rolling;  // dissipated, per class (J)
-    double removed_kinetic = 0, removed_potential = 0, removed_mass = 0;  // outlet (E_r = KE+PE)
-    long long removed_count = 0;
-    double elastic = 0;  // E_s: elastic energy stored in contacts at the last step
-    // W: work moving walls did on the particles, Σ F_wall→particle · v_wall Δt over the
-    // contacts of every step. The balance is E_k + E_p + E_d + E_r + E_s = E_0 + W.
-    double wall_work = 0;
-    double dissipated(size_t cls) const { return normal[cls] + tangential[cls] + rolling[cls]; }
-    double dissipated_total() const;
-    double removed() const { return removed_kinetic + removed_potential; }
-};
-
 struct RunStats {
     long long steps = 0;
     double particle_steps = 0;
@@ -81,18 +65,6 @@ struct RunStats {
     double max_overlap_ratio = 0;  // max δ / min(R_i, R_j) over the run
     double halo_fraction = 0;      // share of pair contributions buffered across chunks (last step)
     long long pairs_in_list = 0, contacts = 0;
-};
-
-struct WallLoad {
-    Vec3 force;   // total force on the wall (sum over its contacts), last step
-    Vec3 torque;  // about the wall's ref point
-};
-
-struct RemovedParticle {
-    int64_t id;
-    int32_t species;
-    double mass, kinetic, potential;
-    Vec3 pos, vel;
 };
 
 class Simulation {
@@ -175,22 +147,21 @@ class Simulation {
     Particles& particles_mut() { return p_; }
 
   private:
-    template <bool Periodic, bool Rolling, bool Ledger>
-    void compute_forces();
     void dispatch_forces();
     void rebuild();
-    void half_kick();
-    void drift();
+    // Steps of rebuild(): the particles that stay, wrapped, with their bounding box.
+    std::vector<int32_t> keep_and_wrap(Vec3& lo, Vec3& hi, double& rmax);
     void move_walls();
     void note_wall_motion();  // sets moving_walls_
+    PeriodicY periodic() const { return {cfg_.periodic_y, cfg_.y_lo, cfg_.y_hi}; }
+    // Watchdogs (watchdogs.cpp).
     void check_dt();
-    double watched_energy() const;  // E_k + E_p + E_d + E_r + E_s (ledger on)
+    double watched_energy() const;  // E_k + E_p + E_d + E_r + E_s − W (ledger on)
     void check_overlap() const;
     [[noreturn]] void throw_non_finite(const char* what) const;
     void check_energy();
     std::string watchdog_prefix() const;
     int thread_count() const;
-    int ledger_class_for(const std::string& tag);
     int add_wall(Wall w, int material, const std::string& tag);
 
     MaterialTable mats_;
@@ -212,26 +183,9 @@ class Simulation {
     double max_radius_ = 0;
     long long steps_since_build_ = 0;
 
-    // Neighbour list (half list, CSR) with the tangential spring of each pair.
-    std::vector<int64_t> row_start_;
-    std::vector<int32_t> nbr_;
-    std::vector<Vec3> xi_;
-
-    // Fixed chunking of particle slots for the force loop (see the class comment).
-    static constexpr int kChunks = 64;
-    std::array<size_t, kChunks + 1> chunk_begin_{};
-    struct Halo {
-        int32_t j;
-        Vec3 f, t;
-    };
-    struct ChunkScratch {
-        std::vector<Halo> halo;
-        std::vector<WallLoad> loads;
-        std::vector<double> diss_n, diss_t, diss_r;
-        double elastic = 0, max_overlap = 0, wall_work = 0;
-        long long contacts = 0;
-    };
-    std::vector<ChunkScratch> scratch_;
+    CellGrid grid_;
+    NeighborList list_;
+    ForceLoop forces_;
     std::vector<RemovedParticle> removed_;
 };
 

@@ -42,6 +42,12 @@ struct Wall {
     }
 };
 
+// What the particles did to a wall in the last force evaluation.
+struct WallLoad {
+    Vec3 force;   // total force on the wall (sum over its contacts)
+    Vec3 torque;  // about the wall's ref point
+};
+
 // Signed distance from a sphere centre to the wall surface and the unit normal from the wall's
 // closest point to the centre. Returns false when the centre is farther than `reach`.
 inline bool wall_gap(const Wall& w, const Vec3& c, double reach, double& dist, Vec3& n) {

@@ -1,0 +1,83 @@
+#pragma once
+// The force loop (engine/README.md, "Force loop" and "Threads and determinism"): every contact of
+// the neighbour list and of the wall slots through the one contact evaluation of contact.hpp,
+// with the contact law and the terms the scene uses (periodic minimum image, rolling friction,
+// energy ledger) as template parameters.
+//
+// Threads: the loop runs over a FIXED number of particle chunks (independent of the thread
+// count); forces on a partner in another chunk are buffered and added in chunk order after the
+// loop, and so are the wall loads and the ledger. Summation order therefore never depends on the
+// number of threads: results are bitwise identical for 1, 2 or more threads.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "bb/engine/boundaries.hpp"
+#include "bb/engine/contact.hpp"
+#include "bb/engine/energy_ledger.hpp"
+#include "bb/engine/materials.hpp"
+#include "bb/engine/neighbor_list.hpp"
+#include "bb/engine/particles.hpp"
+#include "bb/engine/walls.hpp"
+
+namespace bb::engine {
+
+// What one force evaluation reads and writes.
+struct ForceInputs {
+    Particles& p;        // force, torque, wall springs and wall_force written
+    NeighborList& list;  // springs written
+    const std::vector<Wall>& walls;
+    const MaterialTable& mats;
+    double dt = 0;
+    PeriodicY periodic;
+    bool rolling = false;  // any pair with μ_r > 0
+    bool ledger = false;
+    int threads = 1;
+};
+
+// What it measured besides the forces.
+struct ForceSummary {
+    long long contacts = 0;
+    double halo_fraction = 0;  // share of pair contributions buffered across chunks
+    double max_overlap = 0;    // max δ / min(R_i, R_j) of this evaluation
+};
+
+class ForceLoop {
+  public:
+    static constexpr int kChunks = 64;
+    // Splits n particle slots into the fixed chunks (at every neighbour build).
+    void set_chunks(size_t n);
+    // Evaluates every contact with the law `Law`: Particles::force and torque (contacts only,
+    // gravity is the integrator's), the wall loads (`loads`, one per wall) and, with the ledger
+    // on, the dissipation, stored energy and wall work of this step (added to `ledger`).
+    template <class Law = HertzMindlin>
+    ForceSummary run(const ForceInputs& in, std::vector<WallLoad>& loads, EnergyLedger& ledger);
+
+  private:
+    template <class Law, bool Ledger>
+    void dispatch(const ForceInputs& in, size_t ledger_classes);
+    template <class Law, bool Periodic, bool Rolling, bool Ledger>
+    void evaluate(const ForceInputs& in, size_t ledger_classes);
+    template <bool Ledger>
+    ForceSummary reduce(const ForceInputs& in, std::vector<WallLoad>& loads, EnergyLedger& ledger);
+
+  public:
+    // Per-chunk results, summed in chunk order by reduce().
+    struct Halo {
+        int32_t j;
+        Vec3 f, t;
+    };
+    struct ChunkScratch {
+        std::vector<Halo> halo;
+        std::vector<WallLoad> loads;
+        std::vector<double> diss_n, diss_t, diss_r;
+        double elastic = 0, max_overlap = 0, wall_work = 0;
+        long long contacts = 0;
+    };
+
+  private:
+    std::array<size_t, kChunks + 1> chunk_begin_{};
+    std::vector<ChunkScratch> scratch_ = std::vector<ChunkScratch>(kChunks);
+};
+
+}  // namespace bb::engine

@@ -1,0 +1,31 @@
+#pragma once
+// The integrator (engine/README.md, "Integrator"): velocity Verlet at fixed Δt, split around the
+// force evaluation — kick_drift() before it (first half kick with the last forces, drift), and
+// half_kick() after it (second half kick with the new forces). The damping forces are evaluated
+// with the half-step velocities that kick_drift() leaves in Particles::vel.
+#include "bb/engine/particles.hpp"
+#include "bb/engine/vec3.hpp"
+
+namespace bb::engine {
+
+struct DriftOptions {
+    double dt = 0;
+    Vec3 gravity;
+    bool rolling = false;  // refresh Particles::omega_hat (rolling friction)
+    bool outlet = false;   // mark particles past x = outlet_x as leaving
+    double outlet_x = 0;
+    int threads = 1;
+};
+
+struct DriftReport {
+    double max_disp2 = 0;   // largest squared displacement since the last neighbour build
+    long long leaving = 0;  // particles past the outlet
+    long long bad = 0;      // particles with a non-finite displacement
+};
+
+// v += (F/m + g) Δt/2, ω += τ/I Δt/2, x += v Δt.
+DriftReport kick_drift(Particles& p, const DriftOptions& opt);
+// v += (F/m + g) Δt/2, ω += τ/I Δt/2.
+void half_kick(Particles& p, double dt, const Vec3& gravity, int threads);
+
+}  // namespace bb::engine

@@ -1,0 +1,56 @@
+#include "bb/engine/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bb::engine {
+
+void half_kick(Particles& p, double dt, const Vec3& gravity, int threads) {
+    const double h = 0.5 * dt;
+    const Vec3 g = gravity;
+    const size_t n = p.size();
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+    for (size_t i = 0; i < n; ++i) {
+        p.vel[i] += (p.force[i] * p.inv_mass[i] + g) * h;
+        p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
+    }
+}
+
+DriftReport kick_drift(Particles& p, const DriftOptions& opt) {
+    const double dt = opt.dt;
+    const double h = 0.5 * dt;
+    const Vec3 g = opt.gravity;
+    const size_t n = p.size();
+    const int nthreads = opt.threads;
+    const bool outlet = opt.outlet;
+    const double xout = opt.outlet_x;
+    const bool rolling = opt.rolling;
+    double maxd2 = 0;
+    long long leaving = 0, bad = 0;
+#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1) reduction(max : maxd2) \
+    reduction(+ : leaving, bad)
+    for (size_t i = 0; i < n; ++i) {
+        Vec3 v = p.vel[i] + (p.force[i] * p.inv_mass[i] + g) * h;
+        Vec3 w = p.omega[i] + p.torque[i] * (p.inv_inertia[i] * h);
+        p.vel[i] = v;
+        p.omega[i] = w;
+        if (rolling) {
+            const double wn = norm(w);
+            p.omega_hat[i] = wn > 0 ? w * (1.0 / wn) : Vec3{};
+        }
+        Vec3 x = p.pos[i] + v * dt;
+        p.pos[i] = x;
+        const Vec3 d = x - p.pos_at_build[i];
+        const double d2 = dot(d, d);
+        if (!(d2 <= 1e300)) ++bad;  // NaN or inf
+        maxd2 = std::max(maxd2, d2);
+        // The outlet's test rides on this pass (the particle was just moved).
+        if (outlet && x.x > xout) {
+            p.leaving[i] = 1;
+            ++leaving;
+        }
+    }
+    return {maxd2, leaving, bad};
+}
+
+}  // namespace bb::engine
