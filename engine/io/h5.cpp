@@ -1,23 +1,65 @@
 #include "io/h5.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "io/error.hpp"
+#include "io/partial_files.hpp"
 
 namespace bb::h5 {
 
 namespace {
+std::string with_reason(const std::string& what) {
+    const std::string r = last_error();
+    return r.empty() ? what : what + " (" + r + ")";
+}
 void check(herr_t status, const std::string& what) {
-    if (status < 0) throw UserError("HDF5: " + what + " failed");
+    if (status < 0) throw UserError("HDF5: " + with_reason(what + " failed"));
 }
 hid_t checked(hid_t id, const std::string& what) {
-    if (id < 0) throw UserError("HDF5: " + what + " failed");
+    if (id < 0) throw UserError("HDF5: " + with_reason(what + " failed"));
     return id;
+}
+
+herr_t collect_reason(unsigned, const H5E_error2_t* e, void* out) {
+    auto& r = *static_cast<std::string*>(out);
+    if (!r.empty() || !e->desc) return 0;
+    // The sec2 driver's messages carry the system's: "..., errno = 28, error message = 'No space
+    // left on device', ...".
+    const std::string d = e->desc;
+    const std::string tag = "error message = '";
+    const auto k = d.find(tag);
+    if (k != std::string::npos) {
+        const auto end = d.find('\'', k + tag.size());
+        r = d.substr(k + tag.size(), end == std::string::npos ? end : end - k - tag.size());
+    }
+    return 0;
+}
+herr_t first_desc(unsigned, const H5E_error2_t* e, void* out) {
+    auto& r = *static_cast<std::string*>(out);
+    if (r.empty() && e->desc) r = e->desc;
+    return 0;
 }
 }  // namespace
 
-void quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+std::string last_error() {
+    std::string r;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_reason, &r);
+    if (r.empty()) H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, first_desc, &r);
+    return r;
+}
+
+void quiet() {
+    // Before the library's first call: no exit-time clean-up (see h5.hpp).
+    static const bool no_atexit = H5dont_atexit() >= 0;
+    (void)no_atexit;
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 Handle& Handle::operator=(Handle&& o) noexcept {
     if (this != &o) {
@@ -29,8 +71,13 @@ Handle& Handle::operator=(Handle&& o) noexcept {
     return *this;
 }
 
-Handle::~Handle() {
-    if (id_ >= 0 && closer_) closer_(id_);
+Handle::~Handle() { close(); }
+
+herr_t Handle::close() {
+    herr_t status = 0;
+    if (id_ >= 0 && closer_) status = closer_(id_);
+    id_ = -1;
+    return status;
 }
 
 bool Group::exists(const std::string& path) const {
@@ -212,7 +259,7 @@ std::vector<std::string> Group::children() const {
 File File::create(const std::string& path) {
     quiet();
     hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (f < 0) throw UserError("cannot create HDF5 file '" + path + "'");
+    if (f < 0) throw UserError(with_reason("cannot create HDF5 file '" + path + "'"));
     File file;
     file.h_ = Handle(f, H5Fclose);
     return file;
@@ -222,7 +269,7 @@ File File::open(const std::string& path) {
     quiet();
     if (!std::filesystem::exists(path)) throw UserError("no such file '" + path + "'");
     hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) throw UserError("'" + path + "' is not a readable HDF5 file");
+    if (f < 0) throw UserError(with_reason("'" + path + "' is not a readable HDF5 file"));
     File file;
     file.h_ = Handle(f, H5Fclose);
     return file;
@@ -230,24 +277,71 @@ File File::open(const std::string& path) {
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), part_(path_ + ".part") {
     auto parent = std::filesystem::path(path_).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent);
-    file_ = File::create(part_);
-}
-
-AtomicFile::~AtomicFile() {
-    if (!committed_) {
-        file_ = File();
-        std::remove(part_.c_str());
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    if (ec)
+        throw UserError("cannot create the folder '" + parent.string() + "' for '" + path_ +
+                        "': " + ec.message());
+    io::add_partial_file(part_);
+    try {
+        file_ = File::create(part_);
+    } catch (...) {
+        io::drop_partial_file(part_);
+        throw;
     }
 }
 
+AtomicFile::~AtomicFile() {
+    if (!committed_) abandon();
+}
+
+void AtomicFile::abandon() {
+    file_ = File();  // a failed close is not retried (Handle::close)
+    std::remove(part_.c_str());
+    io::drop_partial_file(part_);
+}
+
+void AtomicFile::fail(const std::string& what) {
+    abandon();
+    committed_ = true;  // abandoned: nothing left for the destructor
+    throw UserError("cannot write '" + path_ + "': " + what + "; " +
+                    (std::filesystem::exists(path_) ? "the previous file is kept unchanged"
+                                                    : "no file was written") +
+                    " (free disk space, or check the folder, and run again)");
+}
+
 void AtomicFile::commit() {
-    H5Fflush(file_.id(), H5F_SCOPE_GLOBAL);
-    file_ = File();
+    if (committed_) throw UserError("HDF5: '" + path_ + "' committed twice");
+    // HDF5 buffers metadata and small raw writes: their write errors surface only here.
+    if (H5Fflush(file_.id(), H5F_SCOPE_GLOBAL) < 0) fail(with_reason("flushing failed"));
+    if (file_.close() < 0) fail(with_reason("closing failed"));
+    // The kernel may still hold the data: a write error (disk full on a network file system, an
+    // I/O error) shows in fsync, not before.
+    const int fd = ::open(part_.c_str(), O_RDONLY);
+    if (fd < 0 || ::fsync(fd) != 0) {
+        const std::string err = std::strerror(errno);
+        if (fd >= 0) ::close(fd);
+        fail("fsync of " + part_ + " failed (" + err + ")");
+    }
+    ::close(fd);
+    {
+        const hid_t f = H5Fopen(part_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        if (f < 0) fail(with_reason("the written file does not open again"));
+        if (H5Fclose(f) < 0) fail(with_reason("the written file does not close again"));
+    }
     std::error_code ec;
     std::filesystem::rename(part_, path_, ec);
-    if (ec) throw UserError("cannot rename '" + part_ + "' to '" + path_ + "': " + ec.message());
+    if (ec) fail("cannot rename '" + part_ + "' to it: " + ec.message());
     committed_ = true;
+    io::drop_partial_file(part_);
+    // The rename itself reaches the disk with the folder's entry (best effort: a folder that
+    // cannot be opened for reading still holds the renamed file).
+    const auto parent = std::filesystem::path(path_).parent_path();
+    const int dfd = ::open(parent.empty() ? "." : parent.c_str(), O_RDONLY | O_DIRECTORY);
+    if (dfd >= 0) {
+        ::fsync(dfd);
+        ::close(dfd);
+    }
 }
 
 }  // namespace bb::h5

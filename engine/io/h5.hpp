@@ -1,7 +1,13 @@
 #pragma once
 // Thin RAII layer over the HDF5 C API: files, groups, 1-D/2-D double datasets, attributes.
 // Writers go through AtomicFile, which writes `<path>.part` and renames it on commit(), so a
-// killed run never leaves a file under the final name.
+// killed run never leaves a file under the final name, and a failed write (disk full, quota, I/O
+// error) never replaces a good file: commit() checks the flush, the close and an fsync, reopens
+// the part file, and renames only then.
+//
+// The library's own exit-time clean-up is switched off (H5dont_atexit): after a failed close it
+// flushed the broken file again at exit and crashed (rc 139). Files that are not committed are
+// abandoned and their part files removed; nothing else is written at exit.
 #include <hdf5.h>
 
 #include <string>
@@ -19,6 +25,9 @@ class Handle {
     Handle& operator=(const Handle&) = delete;
     ~Handle();
     hid_t id() const { return id_; }
+    // Closes now and returns the library's status; the handle is empty afterwards either way
+    // (a failed close is never retried).
+    herr_t close();
     bool valid() const { return id_ >= 0; }
 
   private:
@@ -64,23 +73,35 @@ class File : public Group {
   public:
     static File create(const std::string& path);  // truncates
     static File open(const std::string& path);    // read-only; throws bb::UserError on failure
+    herr_t close() { return h_.close(); }         // the library's status (< 0: failed)
 };
 
-// Write to `<path>.part`; commit() flushes, closes and renames to `path`. Destroyed without
-// commit(), it deletes the partial file.
+// Write to `<path>.part`; commit() flushes, closes, fsyncs, checks that the part file opens, then
+// renames it to `path`. Any failure on the way throws bb::UserError naming the file and the
+// system's reason, deletes the part file and leaves `path` as it was. Destroyed without commit(),
+// it deletes the partial file. Part files are listed in bb::io's partial-file registry while they
+// exist, so that a process stopped by a signal removes them (io/partial_files.hpp).
 class AtomicFile {
   public:
     explicit AtomicFile(std::string path);
     ~AtomicFile();
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
     File& file() { return file_; }
     void commit();
     const std::string& part_path() const { return part_; }
 
   private:
+    [[noreturn]] void fail(const std::string& what);
+    void abandon();
     std::string path_, part_;
     File file_;
     bool committed_ = false;
 };
+
+// The innermost system or library reason on HDF5's error stack of this thread (e.g. "No space
+// left on device"), or "" when the stack is empty.
+std::string last_error();
 
 // Silence HDF5's own error stack printing; our callers report errors themselves.
 void quiet();
