@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "io/error.hpp"
+#include "process.hpp"
 
 namespace bb {
 void register_engine_commands(CLI::App& app);      // engine/cli: scene, bench
@@ -14,6 +15,9 @@ void register_report_commands(CLI::App& app);      // reports: report
 }  // namespace bb
 
 int main(int argc, char** argv) {
+    // First, before any thread exists: SIGINT/SIGTERM stop children, delete partial files, flush
+    // output and exit with 128 + the signal.
+    bb::exp::install_signal_handling();
     CLI::App app{
         "bafflebench: re-runs the DEM study of dry granular flows hitting baffle arrays "
         "(Zhang & Huang), re-fits its jet impact model and reports where the reproduction agrees "

@@ -224,7 +224,7 @@ void register_experiment_commands(CLI::App& app) {
             child.threads = threads;
             const std::string log =
                 (std::filesystem::path(so->out_dir) / (c->name + ".log")).string();
-            const pid_t pid = spawn_logged(run_command_line(c->name, child), log);
+            const pid_t pid = spawn_logged(run_command_line(c->name, child), log, c->name);
             running[pid] = c;
             started[c->name] = std::chrono::steady_clock::now();
             std::printf("  started %s (log %s)\n", c->name.c_str(), log.c_str());
@@ -238,7 +238,7 @@ void register_experiment_commands(CLI::App& app) {
             while (next < todo.size() && static_cast<int>(running.size()) < *jobs)
                 launch(todo[next++]);
             int st = 0;
-            pid_t pid = wait(&st);
+            pid_t pid = wait_child(st);
             if (pid < 0) break;
             const Case* c = running[pid];
             running.erase(pid);
@@ -394,7 +394,8 @@ void register_experiment_commands(CLI::App& app) {
                         }
                         const std::string log =
                             (std::filesystem::path(j.o.out_dir) / (j.c->name + ".log")).string();
-                        running[spawn_logged(run_command_line(j.c->name, j.o), log)] = k;
+                        running[spawn_logged(run_command_line(j.c->name, j.o), log,
+                                             j.c->name + " / " + j.r->name)] = k;
                         started[k] = true;
                         std::printf("  started %s / %s (log %s)\n", j.c->name.c_str(),
                                     j.r->name.c_str(), log.c_str());
@@ -402,7 +403,7 @@ void register_experiment_commands(CLI::App& app) {
                     }
                 if (running.empty()) break;
                 int st = 0;
-                const pid_t pid = wait(&st);
+                const pid_t pid = wait_child(st);
                 if (pid < 0) break;
                 const auto it = running.find(pid);
                 if (it == running.end()) continue;

@@ -1,12 +1,25 @@
 #include "process.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <thread>
 #include <utility>
 
 #include "io/error.hpp"
+#include "io/partial_files.hpp"
 
 namespace bb::exp {
 
@@ -49,26 +62,186 @@ std::vector<std::string> run_command_line(const std::string& case_name, const Ru
     return args;
 }
 
-pid_t spawn_logged(const std::vector<std::string>& args, const std::string& log) {
+namespace {
+// The live children of spawn_logged and whether a stopping signal has arrived. The mutex is held
+// across fork in spawn_logged, so that the signal thread either sees a child or stops it from
+// being started.
+struct Children {
+    std::mutex m;
+    std::map<pid_t, std::string> live;  // pid -> label
+    int stopping = 0;                   // the signal, once one arrived
+};
+Children& children() {
+    static Children c;
+    return c;
+}
+
+[[noreturn]] void park() {
+    for (;;) pause();  // the signal thread ends the process
+}
+
+sigset_t stop_signals() {
+    sigset_t s;
+    sigemptyset(&s);
+    sigaddset(&s, SIGINT);
+    sigaddset(&s, SIGTERM);
+    sigaddset(&s, SIGHUP);
+    return s;
+}
+
+// Reaps what has ended of `live` (also those another thread reaped: ECHILD); true when none is
+// left.
+bool reap_ended(std::map<pid_t, std::string>& live) {
+    for (auto it = live.begin(); it != live.end();) {
+        int st = 0;
+        const pid_t r = waitpid(it->first, &st, WNOHANG);
+        it = r == it->first || (r < 0 && errno == ECHILD) ? live.erase(it) : std::next(it);
+    }
+    return live.empty();
+}
+
+[[noreturn]] void stop_process(int sig) {
+    Children& c = children();
+    std::string names;
+    size_t n_children = 0;
+    {
+        const std::lock_guard<std::mutex> lock(c.m);
+        c.stopping = sig;
+        n_children = c.live.size();
+        for (const auto& [pid, label] : c.live) {
+            kill(pid, sig == SIGHUP ? SIGTERM : sig);
+            if (!label.empty()) names += (names.empty() ? "" : ", ") + label;
+        }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    bool killed = false;
+    for (;;) {
+        {
+            const std::lock_guard<std::mutex> lock(c.m);
+            if (reap_ended(c.live)) break;
+            const double waited =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (!killed && waited > kStopGraceSeconds) {
+                for (const auto& [pid, label] : c.live) kill(pid, SIGKILL);
+                killed = true;
+            }
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    const size_t removed = io::delete_partial_files();
+    std::string what;
+    if (n_children)
+        what += "; stopped " + std::to_string(n_children) + " child run(s)" +
+                (names.empty() ? "" : " (" + names + ")") +
+                (killed ? ", killed after " + std::to_string(int(kStopGraceSeconds)) + " s" : "");
+    if (removed) what += "; deleted " + std::to_string(removed) + " unfinished file(s)";
+    std::fflush(stdout);
+    const char* abbrev = sigabbrev_np(sig);
+    const std::string name = abbrev ? "SIG" + std::string(abbrev) : "signal " + std::to_string(sig);
+    std::fprintf(stderr, "\nbafflebench: stopped by %s%s; finished results are kept\n",
+                 name.c_str(), what.c_str());
+    std::fflush(stderr);
+    _exit(128 + sig);
+}
+}  // namespace
+
+void unblock_signals_in_child() {
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+}
+
+void install_signal_handling() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        const sigset_t s = stop_signals();
+        pthread_sigmask(SIG_BLOCK, &s, nullptr);
+        std::thread([s] {
+            int sig = 0;
+            while (sigwait(&s, &sig) != 0) {
+            }
+            stop_process(sig);
+        }).detach();
+        // main returning while the signal thread stops the children must not exit with 0.
+        std::atexit([] {
+            bool stopping = false;
+            {
+                const std::lock_guard<std::mutex> lock(children().m);
+                stopping = children().stopping != 0;
+            }
+            if (stopping) park();
+        });
+    });
+}
+
+pid_t spawn_logged(const std::vector<std::string>& args, const std::string& log,
+                   const std::string& label) {
     const auto dir = std::filesystem::path(log).parent_path();
-    if (!dir.empty()) std::filesystem::create_directories(dir);
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+    if (ec) throw UserError("cannot create the log folder " + dir.string() + ": " + ec.message());
+    // Everything the child needs is made before fork: between fork and exec it may only make
+    // async-signal-safe calls (another thread may hold the allocator's lock).
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const pid_t parent = getpid();
     std::fflush(stdout);
     std::fflush(stderr);
+    Children& c = children();
+    std::unique_lock<std::mutex> lock(c.m);
+    if (c.stopping) {
+        lock.unlock();
+        park();
+    }
     const pid_t pid = fork();
     if (pid < 0) throw UserError("cannot start a child process for " + args.at(0));
     if (pid == 0) {
-        FILE* lf = std::fopen(log.c_str(), "w");
-        if (lf) {
-            dup2(fileno(lf), 1);
-            dup2(fileno(lf), 2);
+        // Die with the parent, however it ends (also SIGKILL); it may have ended already.
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent) _exit(128 + SIGTERM);
+        unblock_signals_in_child();
+        // The log is truncated only under its lock: a second sweep's child of the same case
+        // finds it held by the live one and leaves the log alone.
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT, 0644);
+        if (fd >= 0) {
+            if (flock(fd, LOCK_EX | LOCK_NB) != 0) _exit(kLogBusy);
+            if (ftruncate(fd, 0) != 0) _exit(127);
+            dup2(fd, 1);
+            dup2(fd, 2);
+            if (fd > 2) close(fd);  // 1 and 2 share its open file, so they keep the lock
         }
-        std::vector<char*> argv;
-        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
         execv(argv[0], argv.data());
         _exit(127);
     }
+    c.live[pid] = label;
     return pid;
+}
+
+pid_t wait_child(int& status) {
+    Children& c = children();
+    for (;;) {
+        {
+            // Only our children are reaped (waitpid on each): others, such as popen's, belong to
+            // whoever started them. The lock keeps the signal thread from signalling a pid that
+            // was reaped (and could be reused) but is still listed.
+            std::unique_lock<std::mutex> lock(c.m);
+            if (c.stopping) {
+                lock.unlock();
+                park();
+            }
+            if (c.live.empty()) return -1;
+            for (const auto& [pid, label] : c.live) {
+                const pid_t r = waitpid(pid, &status, WNOHANG);
+                if (r == pid || (r < 0 && errno == ECHILD)) {
+                    c.live.erase(pid);
+                    if (r == pid) return pid;
+                    break;
+                }
+            }
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
 }
 
 }  // namespace bb::exp

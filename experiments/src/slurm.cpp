@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "io/error.hpp"
+#include "process.hpp"
 
 namespace bb::exp {
 
@@ -71,6 +72,10 @@ struct Child {
 };
 
 Child run_program(const std::vector<std::string>& args) {
+    // Built before fork: the child may only make async-signal-safe calls until exec.
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
     int fds[2];
     if (pipe(fds) != 0) throw UserError(std::string("pipe: ") + std::strerror(errno));
     const pid_t pid = fork();
@@ -80,13 +85,11 @@ Child run_program(const std::vector<std::string>& args) {
         throw UserError(std::string("fork: ") + std::strerror(errno));
     }
     if (pid == 0) {
+        unblock_signals_in_child();  // sbatch gets the default handling of SIGINT and SIGTERM
         dup2(fds[1], 1);
         dup2(fds[1], 2);
         close(fds[0]);
         close(fds[1]);
-        std::vector<char*> argv;
-        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
         execv(argv[0], argv.data());
         _exit(127);
     }
