@@ -1,11 +1,35 @@
 // `bafflebench report`: the comparison report a referee opens (reads files only).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "cli/checks.hpp"
+#include "io/error.hpp"
 #include "report.hpp"
 
 namespace bb {
+namespace {
+// After the report is written: results files under their final names that could not be used
+// (unreadable, or complete != 1) make the command fail, so that a script never takes a report
+// built around broken files for a good one. The report itself lists them too.
+void fail_on_unusable_results(const std::string& results_dir, const report::Outcome& out) {
+    std::string bad;
+    int n = 0;
+    for (const auto& spec : report::catalog()) {
+        const report::CaseData c = report::read_case(results_dir, spec.name());
+        if (c.state != "unreadable" && c.state != "incomplete") continue;
+        ++n;
+        if (n <= 3)
+            bad += (bad.empty() ? "" : "; ") + c.name + " (" + c.state + ": " + c.detail + ")";
+    }
+    if (n)
+        throw UserError("wrote " + out.index_html + ", but " + std::to_string(n) +
+                        " results file(s) could not be used: " + bad + (n > 3 ? "; ..." : "") +
+                        ": rerun those cases (bafflebench sweep) or remove the files");
+}
+}  // namespace
+
 void register_report_commands(CLI::App& app) {
     auto opt = std::make_shared<report::Options>();
     auto* cmd = app.add_subcommand(
@@ -14,7 +38,8 @@ void register_report_commands(CLI::App& app) {
         "index.html, report.md and diff.json, with the speed-against-accuracy trade study "
         "(never runs a simulation)");
     cmd->add_option("--results", opt->results_dir, "folder of <case>.h5 results")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(bb::cli::folder(true));
     cmd->add_option("--out", opt->out_dir, "output folder")->capture_default_str();
     cmd->add_option("--reference-dir", opt->reference_dir,
                     "reference_tables/ folder (default: $BAFFLEBENCH_REFERENCE_DIR or the "
@@ -30,6 +55,8 @@ void register_report_commands(CLI::App& app) {
         for (const auto& l : out.summary_lines) std::cout << l << "\n";
         std::cout << "wrote " << out.index_html << ", " << out.report_md << ", " << out.diff_json
                   << "\n";
+        std::cout.flush();
+        fail_on_unusable_results(opt->results_dir, out);
     });
 }
 }  // namespace bb

@@ -2,6 +2,7 @@
 // Command-line value checks with one short message (CLI11's own range checks print the whole
 // double range).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <string>
 
 namespace bb::cli {
@@ -25,5 +26,20 @@ inline CLI::Validator lower_bound_check(bool strict) {
 }
 inline CLI::Validator positive() { return lower_bound_check(true); }
 inline CLI::Validator non_negative() { return lower_bound_check(false); }
+
+// A folder: a path naming a file is refused (`--out results.h5`); with must_exist, so is a
+// missing one. A missing folder is otherwise created by whoever writes into it.
+inline CLI::Validator folder(bool must_exist) {
+    return CLI::Validator(
+        [must_exist](std::string& s) -> std::string {
+            std::error_code ec;
+            const bool exists = std::filesystem::exists(s, ec);
+            if (exists && !std::filesystem::is_directory(s, ec))
+                return "'" + s + "' is a file, not a folder";
+            if (must_exist && !exists) return "folder '" + s + "' does not exist";
+            return std::string();
+        },
+        "folder");
+}
 
 }  // namespace bb::cli
