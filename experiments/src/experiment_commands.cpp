@@ -15,59 +15,22 @@
 
 #include "catalog.hpp"
 #include "cli/checks.hpp"
+#include "estimate.hpp"
 #include "flume.hpp"
 #include "io/error.hpp"
 #include "io/h5.hpp"
 #include "process.hpp"
 #include "run.hpp"
 #include "slurm.hpp"
+#include "sweep.hpp"
 #include "tradeoff.hpp"
+#include "validate.hpp"
 
 namespace bb {
 
 namespace {
 using namespace bb::exp;
 
-void add_run_options(CLI::App* cmd, RunOptions& o) {
-    cmd->add_option("--fidelity", o.fidelity,
-                    "fidelity profile: paper, fast or quick (experiments/fidelity.json)");
-    cmd->add_option("--threads", o.threads, "OpenMP threads (default: all cores)")
-        ->check(bb::cli::non_negative());
-    cmd->add_option("--dt", o.dt, "override the time step (s); recorded in the results")
-        ->check(bb::cli::positive());
-    cmd->add_option("--young-modulus", o.young,
-                    "override the particle Young's modulus (Pa); wall moduli scale with it")
-        ->check(bb::cli::positive());
-    cmd->add_flag("--force-dt", o.force_dt, "run even if dt exceeds the Rayleigh limit");
-    cmd->add_option("--max-time", o.max_time, "override the profile's simulated horizon (s)")
-        ->check(bb::cli::positive());
-    cmd->add_flag("!--no-early-stop", o.early_stop,
-                  "run to the horizon instead of stopping once the flow has left or stopped");
-    cmd->add_option("--periods", o.periods,
-                    "override the simulated width in 0.1 m baffle periods (1-3)")
-        ->check(CLI::Range(1, 3));
-    cmd->add_option("--skin", o.skin, "override the Verlet skin (smallest-particle diameters)")
-        ->check(bb::cli::positive());
-    cmd->add_option("--sample-interval", o.sample_interval,
-                    "override the probe sampling interval (s)")
-        ->check(bb::cli::positive());
-    cmd->add_option("--young-floor", o.young_floor,
-                    "override the lowest softened modulus (Pa) of a softened profile")
-        ->check(bb::cli::positive());
-    cmd->add_option("--seed", o.seed, "packing seed (another realisation of the same case)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--out", o.out_dir, "results folder (default: results)");
-    cmd->add_option("--cache", o.cache_dir, "settled-packing cache folder (default: cache)");
-}
-
-double summary_value(const std::string& path, const char* key) {
-    try {
-        h5::File f = h5::File::open(path);
-        return f.open_group("summary").attr_double(key);
-    } catch (const UserError&) {
-        return std::nan("");
-    }
-}
 }  // namespace
 
 void register_experiment_commands(CLI::App& app) {
@@ -112,8 +75,24 @@ void register_experiment_commands(CLI::App& app) {
     run->add_option("--snapshots", ro->snapshot_interval,
                     "store particle snapshots every S seconds and write CASE.xdmf for ParaView")
         ->check(bb::cli::positive());
-    run->callback([ro, case_name]() {
+    auto max_hours = std::make_shared<double>(kDefaultMaxHours);
+    run->add_option("--max-hours", *max_hours,
+                    "refuse a run estimated to take longer (hours; default 720, 30 days)")
+        ->check(finite_positive());
+    run->callback([ro, case_name, max_hours]() {
         const Case& c = find_case(*case_name);
+        const Fidelity f = fidelity_for(*ro);
+        check_run(c, f, *ro);
+        const int cores = available_cores();
+        if (ro->threads > cores)
+            std::printf(
+                "warning: %d threads on %d core(s): an oversubscribed run can be tens of "
+                "times slower\n",
+                ro->threads, cores);
+        const Estimate e = estimate_run(c, f, *ro, Measurements(ro->out_dir));
+        std::printf("%s: %s\n", c.name.c_str(), describe(e).c_str());
+        std::fflush(stdout);
+        check_cost(c, e, *max_hours);
         const std::string path = run_case(c, *ro);
         std::printf("wrote %s\n", path.c_str());
         for (const char* k : {"u_f_max", "h_f_max", "N_Fr", "F_R1_peak", "F_R2_peak",
@@ -137,6 +116,7 @@ void register_experiment_commands(CLI::App& app) {
     add_run_options(pack, *po);
     pack->callback([po, pcase, csv_out]() {
         const Case& c = find_case(*pcase);
+        check_run(c, fidelity_for(*po), *po);
         const Packing p = settled_packing(c, fidelity_for(*po), po->cache_dir, po->threads, true);
         FILE* f = std::fopen(csv_out->c_str(), "w");
         if (!f) throw UserError("cannot write '" + *csv_out + "'");
@@ -153,119 +133,39 @@ void register_experiment_commands(CLI::App& app) {
     auto* sweep = app.add_subcommand(
         "sweep",
         "Run a set of cases (quick, full, or names), skipping those whose results are complete and "
-        "current; a killed sweep resumes where it stopped.");
-    auto so = std::make_shared<RunOptions>();
-    auto names = std::make_shared<std::vector<std::string>>();
-    auto jobs = std::make_shared<int>(1);
-    auto tpj = std::make_shared<int>(0);
-    sweep->add_option("--set", *names, "quick | full | case names")->required();
-    sweep->add_option("--jobs", *jobs, "cases run at once")->check(bb::cli::positive());
-    sweep->add_option("--threads-per-job", *tpj, "threads per case (default: cores / jobs)");
-    auto slurm = std::make_shared<bool>(false);
-    auto partition = std::make_shared<std::string>();
-    auto time_limit = std::make_shared<std::string>("24:00:00");
-    sweep->add_flag("--slurm", *slurm,
+        "current; a killed sweep resumes where it stopped. Prints the plan and its estimate first "
+        "(--dry-run: only that), and each case's estimated against its actual time at the end.");
+    auto so = std::make_shared<SweepOptions>();
+    sweep->add_option("--set", so->set, "quick | full | case names")->required();
+    sweep->add_option("--jobs", so->jobs, "cases run at once")->check(whole_number(1, 4096));
+    sweep
+        ->add_option("--threads-per-job", so->threads_per_job,
+                     "threads per case (default: cores / jobs; jobs x threads <= cores)")
+        ->check(whole_number(1, 4096));
+    sweep->add_flag("--dry-run", so->dry_run,
+                    "print the plan (cases, order, jobs x threads) and the estimate; run nothing");
+    sweep
+        ->add_option("--max-hours", so->max_hours,
+                     "refuse a case estimated to take longer (hours; default 720)")
+        ->check(finite_positive());
+    sweep->add_flag("--slurm", so->slurm,
                     "submit a Slurm job array (one case per task) and a fit + report job that "
                     "depends on it, instead of running here");
-    sweep->add_option("--partition", *partition, "Slurm partition (with --slurm)");
-    sweep->add_option("--time-limit", *time_limit, "Slurm time limit per task (with --slurm)");
-    add_run_options(sweep, *so);
-    sweep->callback([so, names, jobs, tpj, slurm, partition, time_limit]() {
-        std::vector<Case> cases = case_set(*names);
-        const Fidelity f = fidelity_for(*so);
-        std::vector<const Case*> todo;
-        for (const auto& c : cases)
-            if (!result_is_current(result_path(so->out_dir, c.name), c, f)) todo.push_back(&c);
-        // Up-front estimate: particles x steps over the profile's horizon (an upper bound).
-        auto particles_of = [&](const Case* c) {
-            return static_cast<double>(particle_count(*c, f));
-        };
-        double psteps = 0;
-        for (const Case* c : todo) psteps += particles_of(c) * f.max_time / f.time_step();
-        // Longest first (baffle cases run longer: material stays behind the rows), so that
-        // parallel jobs finish together.
-        std::stable_sort(todo.begin(), todo.end(), [&](const Case* a, const Case* b) {
-            return particles_of(a) * (a->baffles() ? 2 : 1) >
-                   particles_of(b) * (b->baffles() ? 2 : 1);
-        });
-        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-        const int threads = *tpj > 0 ? *tpj : std::max(1, static_cast<int>(cores) / *jobs);
-        const double rate = 8e6 * std::min<double>(cores, *jobs * threads);  // measured bench order
-        std::printf(
-            "sweep: %zu cases, %zu to run (%zu current), fidelity %s (%s); at most %.2e "
-            "particle-steps, <= %.1f h at ~%.0e particle-steps/s\n",
-            cases.size(), todo.size(), cases.size() - todo.size(), f.name.c_str(),
-            profile_measurement(f).c_str(), psteps, psteps / rate / 3600, rate);
-        std::fflush(stdout);
-        if (*slurm) {
-            if (todo.empty()) {
-                std::printf("nothing to submit: every result is current\n");
-                return;
-            }
-            // Tasks of one size distribution share a settled packing: make each once here, so
-            // that array tasks never build the same cache file at the same time.
-            for (const Case* c : todo) settled_packing(*c, f, so->cache_dir, 0, true);
-            std::vector<std::string> todo_names;
-            for (const Case* c : todo) todo_names.push_back(c->name);
-            const SlurmPlan plan =
-                write_slurm_scripts(todo_names, self_exe(), so->fidelity, so->out_dir,
-                                    so->cache_dir, *tpj > 0 ? *tpj : 2, *partition, *time_limit);
-            const std::string ids = submit_slurm(plan);
-            std::printf("submitted Slurm array + finish job: %s (scripts and logs in %s)\n",
-                        ids.c_str(), plan.dir.c_str());
-            return;
+    sweep->add_option("--partition", so->partition, "Slurm partition (with --slurm)");
+    sweep->add_option("--time-limit", so->time_limit, "Slurm time limit per task (with --slurm)");
+    add_run_options(sweep, so->run);
+    sweep->callback([so, sweep]() {
+        SweepOptions o = *so;
+        // --threads (a run option) means threads per case here, as --threads-per-job does.
+        if (sweep->count("--threads")) {
+            if (sweep->count("--threads-per-job") && o.threads_per_job != o.run.threads)
+                throw UserError("--threads " + std::to_string(o.run.threads) +
+                                " and --threads-per-job " + std::to_string(o.threads_per_job) +
+                                " disagree: give one of them");
+            o.threads_per_job = o.run.threads;
         }
-        std::map<pid_t, const Case*> running;
-        std::map<std::string, std::pair<std::string, double>> status;
-        std::map<std::string, std::chrono::steady_clock::time_point> started;
-        size_t next = 0;
-        auto launch = [&](const Case* c) {
-            RunOptions child = *so;
-            child.threads = threads;
-            const std::string log =
-                (std::filesystem::path(so->out_dir) / (c->name + ".log")).string();
-            const pid_t pid = spawn_logged(run_command_line(c->name, child), log, c->name);
-            running[pid] = c;
-            started[c->name] = std::chrono::steady_clock::now();
-            std::printf("  started %s (log %s)\n", c->name.c_str(), log.c_str());
-            std::fflush(stdout);
-        };
-        // Runs share the settled packing of their size distribution: prepare each cache once
-        // before running cases in parallel so two jobs never build the same packing.
-        if (*jobs > 1)
-            for (const Case* c : todo) settled_packing(*c, f, so->cache_dir, 0, false);
-        while (next < todo.size() || !running.empty()) {
-            while (next < todo.size() && static_cast<int>(running.size()) < *jobs)
-                launch(todo[next++]);
-            int st = 0;
-            pid_t pid = wait_child(st);
-            if (pid < 0) break;
-            const Case* c = running[pid];
-            running.erase(pid);
-            const double secs =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - started[c->name])
-                    .count();
-            const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
-            status[c->name] = {ok ? "done" : "FAILED (see log)", secs};
-            std::printf("  %s %s in %.0f s\n", ok ? "finished" : "FAILED", c->name.c_str(), secs);
-            std::fflush(stdout);
-        }
-        std::printf("\n%-22s %-18s %9s %10s %10s %10s\n", "case", "status", "wall (s)", "F_R1 (N)",
-                    "runup R1", "N_Fr");
-        int failed = 0;
-        for (const auto& c : cases) {
-            const std::string path = result_path(so->out_dir, c.name);
-            auto it = status.find(c.name);
-            const std::string s = it == status.end() ? "current (skipped)" : it->second.first;
-            failed += s.rfind("FAILED", 0) == 0;
-            std::printf("%-22s %-18s %9.0f %10.1f %10.3f %10.2f\n", c.name.c_str(), s.c_str(),
-                        it == status.end() ? 0.0 : it->second.second,
-                        summary_value(path, "F_R1_peak"), summary_value(path, "runup_R1_max"),
-                        summary_value(path, "N_Fr"));
-        }
-        if (failed)
-            throw UserError(std::to_string(failed) + " case(s) failed; their logs are in " +
-                            so->out_dir);
+        o.max_hours_given = sweep->count("--max-hours") > 0;
+        run_sweep(o);
     });
 
     // tradeoff
@@ -345,9 +245,9 @@ void register_experiment_commands(CLI::App& app) {
                          [](const Job& a, const Job& b) { return a.cost > b.cost; });
         double total = 0;
         for (const auto& j : queue) total += j.cost;
-        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-        const int jobs =
-            to->jobs > 0 ? to->jobs : std::max(1, static_cast<int>(cores) / to->threads);
+        const int cores = available_cores();
+        const int jobs = to->jobs > 0 ? to->jobs : std::max(1, cores / to->threads);
+        threads_per_job(jobs, to->threads, cores);  // refuses jobs x threads > cores
         std::printf(
             "tradeoff: %zu case(s), %zu rung(s) in all; %zu to run, ~%.2e particle-steps "
             "(~%.1f h at 8e6 particle-steps/s per thread, %d at once)\n",

@@ -17,6 +17,7 @@
 #include "hash.hpp"
 #include "io/error.hpp"
 #include "tradeoff.hpp"
+#include "validate.hpp"
 
 namespace bb::exp {
 
@@ -126,6 +127,7 @@ std::string fmt_time(double s) {
 
 std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out) {
     const Fidelity f = fidelity_for(opt);
+    check_run(c, f, opt);  // validate.hpp: at least one step, dt against T_R, ... (issue 15)
     // One run per results file at a time: a second sweep or trade study on the same folder is
     // refused instead of racing on the file (the lock goes with the process, however it ends).
     const RunLock lock(result_path(opt.out_dir, c.name));

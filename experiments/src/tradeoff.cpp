@@ -279,8 +279,7 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
                         {"rungs", rungs}};
 }
 
-std::string profile_measurement(const Fidelity& f) {
-    std::string out;
+std::vector<json::Value> committed_trade_studies() {
     std::error_code ec;
     const auto dir = std::filesystem::path(experiments_dir()) / "tradeoff";
     std::vector<std::filesystem::path> files;
@@ -288,13 +287,20 @@ std::string profile_measurement(const Fidelity& f) {
         if (e.path().extension() == ".json" && e.path().filename() != "ladders.json")
             files.push_back(e.path());
     std::sort(files.begin(), files.end());
+    std::vector<json::Value> out;
     for (const auto& path : files) {
-        json::Value t;
         try {
-            t = json::parse_file(path.string());
+            out.push_back(json::parse_file(path.string()));
         } catch (const UserError&) {
-            continue;  // a broken trade file must not stop a run; the report flags it
+            // a broken trade file must not stop a run; the report flags it
         }
+    }
+    return out;
+}
+
+std::string profile_measurement(const Fidelity& f) {
+    std::string out;
+    for (const json::Value& t : committed_trade_studies()) {
         if (!t.has("rungs") || !t.at("reference").is_string()) continue;
         for (const auto& r : t.at("rungs").array()) {
             if (r.get("ladder", std::string()) != "profile" ||

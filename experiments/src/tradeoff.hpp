@@ -46,6 +46,10 @@ RunOptions rung_options(const Rung& r, const Case& c, const std::string& out_roo
 json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string& out_root,
                              const std::string& cache_dir);
 
+// The committed trade study, experiments/tradeoff/<case>.json (ladders.json excluded), in file-name
+// order; files that do not parse are left out.
+std::vector<json::Value> committed_trade_studies();
+
 // What the committed trade study (experiments/tradeoff/<case>.json) measured for a profile: its
 // largest headline error against the reference and its speed-up, per case; the profile's
 // measured_error text of fidelity.json when no trade file has that profile's rung.

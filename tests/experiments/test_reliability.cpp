@@ -18,40 +18,20 @@
 
 #include "io/h5.hpp"
 #include "process.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace bb;
 using namespace bb::exp;
+using namespace bb::test;
 
 namespace {
-
-fs::path scratch_dir(const std::string& name) {
-    const fs::path d =
-        fs::temp_directory_path() / ("bb_rel_" + name + "_" + std::to_string(getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
-
-std::string read_all(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
 
 // Polls waitpid for up to `seconds`; true with `status` set when `pid` ended in time.
 bool wait_for(pid_t pid, int& status, double seconds) {
     const auto t0 = std::chrono::steady_clock::now();
     while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < seconds) {
         if (waitpid(pid, &status, WNOHANG) == pid) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
-}
-
-bool wait_until(const std::function<bool()>& ok, double seconds) {
-    const auto t0 = std::chrono::steady_clock::now();
-    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < seconds) {
-        if (ok()) return true;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return false;
@@ -69,7 +49,7 @@ pid_t read_pid(int fd) {
 // send) reaches its child, the process waits for it, deletes its partial file, says what it
 // stopped and exits with 128 + 15.
 TEST(Signals, SigtermStopsTheChildrenDeletesPartialFilesAndExits143) {
-    const fs::path dir = scratch_dir("sigterm");
+    const fs::path dir = scratch_dir("rel_sigterm");
     int fds[2];
     ASSERT_EQ(pipe(fds), 0);
     const pid_t sweep = fork();
@@ -111,7 +91,7 @@ TEST(Signals, SigtermStopsTheChildrenDeletesPartialFilesAndExits143) {
 // see how it ended.
 TEST(Signals, AChildDiesWithItsKilledParent) {
     ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
-    const fs::path dir = scratch_dir("sigkill");
+    const fs::path dir = scratch_dir("rel_sigkill");
     int fds[2];
     ASSERT_EQ(pipe(fds), 0);
     const pid_t sweep = fork();
@@ -125,6 +105,14 @@ TEST(Signals, AChildDiesWithItsKilledParent) {
     const pid_t child = read_pid(fds[0]);
     close(fds[0]);
     ASSERT_GT(child, 0);
+    // Once the child runs sleep (a parent killed between fork and exec is seen by the child's
+    // getppid check and ends it with 143 instead).
+    ASSERT_TRUE(wait_until(
+        [&] {
+            return read_all("/proc/" + std::to_string(child) + "/cmdline").rfind("/bin/sleep", 0) ==
+                   0;
+        },
+        10));
     ASSERT_EQ(kill(sweep, SIGKILL), 0);
     int st = 0;
     ASSERT_EQ(waitpid(sweep, &st, 0), sweep);
@@ -138,7 +126,7 @@ TEST(Signals, AChildDiesWithItsKilledParent) {
 // Item 3: a second launch of the same case (another sweep on the same folder) must not wipe the
 // live child's log: it finds the log locked and exits with kLogBusy, leaving it as it was.
 TEST(Logs, ALiveChildsLogIsNeverTruncatedByASecondLaunch) {
-    const fs::path dir = scratch_dir("log");
+    const fs::path dir = scratch_dir("rel_log");
     const std::string log = (dir / "case.log").string();
     const pid_t first = spawn_logged({"/bin/sh", "-c", "echo first; exec sleep 30"}, log, "a");
     ASSERT_TRUE(wait_until([&] { return read_all(log) == "first\n"; }, 10));
