@@ -71,14 +71,17 @@ std::optional<CaseSpec> parse_case(const std::string& name) {
     return std::nullopt;
 }
 
-const metrics::CaseView* CaseData::view() const {
+const metrics::CaseView* CaseData::view(const std::string& as) const {
     if (!ok()) return nullptr;
+    const std::string& who = name.empty() ? as : name;
     if (file) return file.get();
-    if (!memory) {
+    // Built from `summary` and rebuilt when the summary was changed since (tests edit it).
+    if (!memory || memory_of != summary) {
         static const metrics::Series none;
+        memory_of = summary;
         const exp::Case* c = nullptr;
         for (const auto& x : exp::all_cases())
-            if (x.name == name) c = &x;
+            if (x.name == who) c = &x;
         if (!c) return nullptr;
         memory = std::make_shared<metrics::MemoryCase>(*c, none, root_numbers, summary);
     }
@@ -96,6 +99,8 @@ std::optional<double> CaseData::get(const std::string& key) const {
         v = it == summary.end() ? metrics::kNaN : it->second;
     } else if (!m->pair()) {
         v = self->metric(m->name);
+    } else if (const auto kept = metrics::stored(*m, summary)) {
+        v = *kept;  // a hand-made file or case may store a pair value itself
     } else {
         if (!siblings) siblings = std::make_shared<Folder>(fs::path(path).parent_path().string());
         const auto x = metrics::value(m->name, name, [&](const std::string& n) {

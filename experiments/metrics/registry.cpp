@@ -79,9 +79,12 @@ double MemoryCase::attr(const std::string& name) const {
 double EvaluatingCase::metric(const std::string& name) const {
     const Metric* m = find(name);
     if (!m || m->pair()) return kNaN;  // a case view answers case metrics only
-    if (const auto it = stored_.find(m->name); it != stored_.end()) return it->second;
+    if (const auto v = stored(*m, stored_)) return *v;
     if (const auto it = cache_.find(m->name); it != cache_.end()) return it->second;
     if (!applies(m->scope, spec())) return kNaN;
+    if (!reduces_series())
+        for (const auto& r : m->reads)
+            if (r.rfind("series:", 0) == 0) return cache_[m->name] = kNaN;
     if (std::count(busy_.begin(), busy_.end(), m->name))
         throw std::logic_error("metric '" + m->name + "' depends on itself");
     busy_.push_back(m->name);
@@ -89,6 +92,13 @@ double EvaluatingCase::metric(const std::string& name) const {
     busy_.pop_back();
     cache_[m->name] = v;
     return v;
+}
+
+std::optional<double> stored(const Metric& m, const std::map<std::string, double>& values) {
+    if (const auto it = values.find(m.name); it != values.end()) return it->second;
+    for (const auto& a : m.aliases)
+        if (const auto it = values.find(a); it != values.end()) return it->second;
+    return std::nullopt;
 }
 
 std::map<std::string, double> summarise(const CaseView& view) {

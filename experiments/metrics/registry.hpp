@@ -115,6 +115,9 @@ class EvaluatingCase : public CaseView {
 
   protected:
     explicit EvaluatingCase(std::map<std::string, double> stored) : stored_(std::move(stored)) {}
+    // false: a metric that reduces series is taken as stored or not at all (a results file: the
+    // run stored every one); metrics of other metrics are still computed.
+    virtual bool reduces_series() const { return true; }
 
   private:
     std::map<std::string, double> stored_;
@@ -136,6 +139,9 @@ class MemoryCase : public EvaluatingCase {
     const Series& series_;
     std::map<std::string, double> attrs_;
 };
+
+// A metric's value among stored values (a /summary), under its name or one of its aliases.
+std::optional<double> stored(const Metric& m, const std::map<std::string, double>& values);
 
 // Every case metric of the registry that applies to the case, computed from `view`.
 std::map<std::string, double> summarise(const CaseView& view);

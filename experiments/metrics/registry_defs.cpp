@@ -437,11 +437,16 @@ std::vector<Metric> energy_metrics() {
         .reads({"series:energy/E_d_pb", "attr:E_0"})
         .alias({"energy_Ed_pb_final_frac"})
         .of([](const CaseView& v) { return of_e0(v, last(v.s("energy/E_d_pb"))); });
-    d.emplace_back("E_d_pb_peak_frac", "-", "maximum", "max over time of E_d^{p-b} / E_0 (Fig. 3b)")
+    d.emplace_back("E_d_pb_peak_frac", "-", "maximum",
+                   "max over time of E_d^{p-b} / E_0 (Fig. 3b); E_d is cumulative, so without "
+                   "its series this is E_d_pb_final_frac")
         .scope(Scope::ledger)
-        .reads({"series:energy/E_d_pb", "attr:E_0"})
+        .reads({"series:energy/E_d_pb", "attr:E_0", "E_d_pb_final_frac"})
         .alias({"energy_Ed_pb_peak_frac", "ts_E_d_pb_peak_frac"})
-        .of([](const CaseView& v) { return of_e0(v, max_finite(v.s("energy/E_d_pb"))); });
+        .of([](const CaseView& v) {
+            const double peak = of_e0(v, max_finite(v.s("energy/E_d_pb")));
+            return std::isfinite(peak) ? peak : v.metric("E_d_pb_final_frac");
+        });
     d.emplace_back("E_r_final_frac", "-", "final", "E_r / E_0 at the end (carried out)")
         .scope(Scope::ledger)
         .reads({"series:energy/E_r", "attr:E_0"})

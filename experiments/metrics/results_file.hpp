@@ -50,8 +50,9 @@ enum class State {
 const char* state_name(State s);  // "ok", "missing", ...
 
 // A results file that passed every check. Its summary and attributes are read at open; a series
-// is read from the file when first asked for. As a registry CaseView it answers every case
-// metric: the stored value, or the registry's reduction of its stored series.
+// is read from the file when first asked for (pair metrics may read one). As a registry
+// CaseView it answers a case metric with its stored value; one that reduces series and is not
+// stored reads NaN (the run stores every one), one of other metrics is computed from theirs.
 class File : public metrics::EvaluatingCase {
   public:
     File(std::string path, const exp::Case& c, Result header, std::vector<std::string> names);
@@ -64,6 +65,9 @@ class File : public metrics::EvaluatingCase {
     const exp::Case& spec() const override { return case_; }
     const std::vector<double>* series(const std::string& name) const override;
     double attr(const std::string& name) const override;
+
+  protected:
+    bool reduces_series() const override { return false; }
 
   private:
     std::string path_;

@@ -75,6 +75,7 @@ Ladders parse_ladders(const json::Value& doc, const std::string& source) {
         Rung r;
         r.name = v.at("name").string("rung name");
         const std::string where = source + ": rung '" + r.name + "'";
+        json::check_keys(v, {"name", "ladder", "label", "base", "profile", "overrides"}, where);
         if (!names.insert(r.name).second) throw UserError(where + " is defined twice");
         r.ladder = v.at("ladder").string(where + " ladder");
         r.label = v.get("label", r.name);
@@ -286,8 +287,7 @@ json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string&
                         {"rungs", rungs}};
 }
 
-std::string profile_measurement(const Fidelity& f) {
-    std::string out;
+std::vector<json::Value> committed_trade_studies() {
     std::error_code ec;
     const auto dir = std::filesystem::path(experiments_dir()) / "tradeoff";
     std::vector<std::filesystem::path> files;
@@ -295,13 +295,20 @@ std::string profile_measurement(const Fidelity& f) {
         if (e.path().extension() == ".json" && e.path().filename() != "ladders.json")
             files.push_back(e.path());
     std::sort(files.begin(), files.end());
+    std::vector<json::Value> out;
     for (const auto& path : files) {
-        json::Value t;
         try {
-            t = json::parse_file(path.string());
+            out.push_back(json::parse_file(path.string()));
         } catch (const UserError&) {
-            continue;  // a broken trade file must not stop a run; the report flags it
+            // a broken trade file must not stop a run; the report flags it
         }
+    }
+    return out;
+}
+
+std::string profile_measurement(const Fidelity& f) {
+    std::string out;
+    for (const json::Value& t : committed_trade_studies()) {
         if (!t.has("rungs") || !t.at("reference").is_string()) continue;
         for (const auto& r : t.at("rungs").array()) {
             if (r.get("ladder", std::string()) != "profile" ||
