@@ -268,14 +268,20 @@ std::vector<std::string> cases_used(const ResultsFit& r) {
     return {used.begin(), used.end()};
 }
 
-json::Value to_json(const ResultsFit& r) {
+namespace {
+
+// The points of the three fits (one list per equation).
+struct PointLists {
+    json::Array pe, pm, a0;
+};
+
+PointLists points_json(const ResultsFit& r) {
     const auto& pub = r.options.published;
     const auto& cases = r.scan.cases;
-    json::Object root;
-    root["source"] = "results";
-    root["results_dir"] = r.options.results_dir;
-
-    json::Array pe, pm, a0;
+    PointLists out;
+    auto& pe = out.pe;
+    auto& pm = out.pm;
+    auto& a0 = out.a0;
     size_t ie = 0, im = 0, ia = 0;
     for (const auto& d : r.derived) {
         const ResultCase& c = cases[static_cast<size_t>(d.baffle)];
@@ -329,22 +335,13 @@ json::Value to_json(const ResultsFit& r) {
             ++ia;
         }
     }
-    root["psi_e"] = fit_json(r.psi_e, pe);
-    root["psi_e"]["method"] =
-        "registry metric psi_e (slit kinetic-energy flux over the free twin's, Eq. 13) of each "
-        "baffle case with a twin against S_B/delta; delta = the catalog's mass-weighted mean "
-        "diameter (Table 2 for mixtures)";
-    root["psi_m"] = fit_json(r.psi_m, pm);
-    root["psi_m"]["method"] =
-        "registry metric psi_m (slit momentum flux over the free twin's, Eq. 8) of each baffle "
-        "case with a twin against the twin's N_Fr and S_B/delta; x0 fixed at the published "
-        "value";
-    root["alpha0"] = fit_json(r.alpha0, a0);
-    root["alpha0"]["method"] =
-        "mono baffle cases with a free twin: alpha0_error = alpha_dyn_R1 (registry: "
-        "(F_R1/W_F)/(phi_f_max rho_s u_f^2 h_f) of the twin) - Eq. 9 with alpha_0 = 0 (psi_m "
-        "from Eq. 20 as published, twin's N_Fr); fitted as p*N_Fr^q";
+    return out;
+}
 
+// One entry per usable file, with what a baffle case contributed.
+json::Array cases_json(const ResultsFit& r) {
+    const auto& pub = r.options.published;
+    const auto& cases = r.scan.cases;
     json::Array list;
     std::map<int, const ResultsCaseDerived*> derived_of;
     for (const auto& d : r.derived) derived_of[d.baffle] = &d;
@@ -393,7 +390,33 @@ json::Value to_json(const ResultsFit& r) {
         }
         list.push_back(o);
     }
-    root["cases"] = list;
+    return list;
+}
+
+}  // namespace
+
+json::Value to_json(const ResultsFit& r) {
+    json::Object root;
+    root["source"] = "results";
+    root["results_dir"] = r.options.results_dir;
+    auto [pe, pm, a0] = points_json(r);
+    root["psi_e"] = fit_json(r.psi_e, pe);
+    root["psi_e"]["method"] =
+        "registry metric psi_e (slit kinetic-energy flux over the free twin's, Eq. 13) of each "
+        "baffle case with a twin against S_B/delta; delta = the catalog's mass-weighted mean "
+        "diameter (Table 2 for mixtures)";
+    root["psi_m"] = fit_json(r.psi_m, pm);
+    root["psi_m"]["method"] =
+        "registry metric psi_m (slit momentum flux over the free twin's, Eq. 8) of each baffle "
+        "case with a twin against the twin's N_Fr and S_B/delta; x0 fixed at the published "
+        "value";
+    root["alpha0"] = fit_json(r.alpha0, a0);
+    root["alpha0"]["method"] =
+        "mono baffle cases with a free twin: alpha0_error = alpha_dyn_R1 (registry: "
+        "(F_R1/W_F)/(phi_f_max rho_s u_f^2 h_f) of the twin) - Eq. 9 with alpha_0 = 0 (psi_m "
+        "from Eq. 20 as published, twin's N_Fr); fitted as p*N_Fr^q";
+
+    root["cases"] = cases_json(r);
     json::Array skipped;
     for (const auto& s : r.scan.skipped) skipped.push_back(s);
     root["skipped"] = skipped;

@@ -41,10 +41,12 @@ std::vector<Probe> flow_probes() {
         {"flux/energy_in", "W/m", m1,
          "kinetic-energy flux per unit width sum (m |v|^2 / 2) u / (Delta_l W) through M1",
          Scope::all},
-        {"flux/momentum_out", "N/m", slit, "momentum flux per unit width through R1's slits",
-         Scope::baffle},
-        {"flux/energy_out", "W/m", slit, "kinetic-energy flux per unit width through R1's slits",
-         Scope::baffle},
+        {"flux/momentum_out", "N/m", slit,
+         "momentum flux per unit width through R1's slits (free runs: past R1's position)",
+         Scope::all},
+        {"flux/energy_out", "W/m", slit,
+         "kinetic-energy flux per unit width through R1's slits (free runs: past R1's position)",
+         Scope::all},
     };
 }
 

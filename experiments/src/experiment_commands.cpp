@@ -33,10 +33,7 @@ namespace bb {
 namespace {
 using namespace bb::exp;
 
-}  // namespace
-
-void register_experiment_commands(CLI::App& app) {
-    // list
+void add_list(CLI::App& app) {
     auto* list = app.add_subcommand("list",
                                     "List the paper's 96 cases with their parameters and the "
                                     "published table cells each feeds.");
@@ -64,8 +61,9 @@ void register_experiment_commands(CLI::App& app) {
         }
         std::printf("%zu cases\n", all_cases().size());
     });
+}
 
-    // metrics
+void add_metrics(CLI::App& app) {
     auto* mcmd = app.add_subcommand(
         "metrics",
         "List every probe and metric: its definition, unit, the series it reads and the table "
@@ -79,8 +77,9 @@ void register_experiment_commands(CLI::App& app) {
         else
             std::cout << metrics::registry_text(ref_dir);
     });
+}
 
-    // run
+void add_run(CLI::App& app) {
     auto* run =
         app.add_subcommand("run",
                            "Run one case (e.g. mono-d10-a35-baffle) and write results/<case>.h5 "
@@ -118,8 +117,9 @@ void register_experiment_commands(CLI::App& app) {
             if (std::isfinite(v)) std::printf("  %-14s %.4g\n", k, v);
         }
     });
+}
 
-    // packing
+void add_packing(CLI::App& app) {
     auto* pack = app.add_subcommand(
         "packing",
         "Make (or load from the cache) the settled packing of a case's size distribution and "
@@ -145,8 +145,9 @@ void register_experiment_commands(CLI::App& app) {
         std::printf("wrote %s: %zu spheres, block height %.3f m, settled in %.2f s\n",
                     csv_out->c_str(), p.pos.size(), p.height, p.settle_time);
     });
+}
 
-    // sweep
+void add_sweep(CLI::App& app) {
     auto* sweep = app.add_subcommand(
         "sweep",
         "Run a set of cases (quick, full, or names), skipping those whose results are complete and "
@@ -184,20 +185,15 @@ void register_experiment_commands(CLI::App& app) {
         o.max_hours_given = sweep->count("--max-hours") > 0;
         run_sweep(o);
     });
+}
 
-    // tradeoff
+void add_tradeoff(CLI::App& app) {
     auto* trade = app.add_subcommand(
         "tradeoff",
         "Speed against accuracy: run the ladders of experiments/tradeoff/ladders.json (stiffness, "
         "time step, width, skin, sampling, realisation, profiles) on a case, compare each rung "
         "with the reference and write results/tradeoff/<case>/tradeoff.json; resumes like sweep.");
-    struct TradeOpts {
-        std::vector<std::string> cases, rungs, ladders;
-        int jobs = 0, threads = 1;
-        std::string out = "results/tradeoff", cache = "cache";
-        bool list = false, collect_only = false;
-    };
-    auto to = std::make_shared<TradeOpts>();
+    auto to = std::make_shared<TradeRequest>();
     trade->add_option("--case", to->cases, "case(s) (default: the ladder file's cases)");
     trade->add_option("--rung", to->rungs, "only these rungs (names as in --list)");
     trade->add_option("--ladder", to->ladders,
@@ -212,138 +208,18 @@ void register_experiment_commands(CLI::App& app) {
     trade->add_flag("--list", to->list, "print the rungs, their settings and status; run nothing");
     trade->add_flag("--collect-only", to->collect_only,
                     "run nothing: compare the rungs that have results and write tradeoff.json");
-    trade->callback([to]() {
-        const Ladders L = load_ladders();
-        std::vector<const Case*> cases;
-        for (const auto& n : to->cases.empty() ? L.cases : to->cases)
-            cases.push_back(&find_case(n));
-        for (const auto& n : to->rungs) L.rung(n);  // unknown names are errors
-        std::set<std::string> ladders;
-        for (const auto& r : L.rungs) ladders.insert(r.ladder);
-        for (const auto& l : to->ladders)
-            if (!ladders.count(l)) throw UserError("unknown ladder '" + l + "'");
-        // A case's rungs: those named with --rung, else the case's list in the ladder file,
-        // narrowed to the --ladder ones.
-        auto rungs_of = [&](const Case* c) {
-            std::vector<const Rung*> out;
-            for (const Rung* r : L.rungs_for(c->name))
-                if ((to->rungs.empty() ||
-                     std::count(to->rungs.begin(), to->rungs.end(), r->name)) &&
-                    (to->ladders.empty() ||
-                     std::count(to->ladders.begin(), to->ladders.end(), r->ladder)))
-                    out.push_back(r);
-            return out;
-        };
-        size_t n_rungs = 0;
-        for (const Case* c : cases) n_rungs += rungs_of(c).size();
-        if (n_rungs == 0)
-            throw UserError("no rung of the ladder file matches these cases, --rung and --ladder");
-        // The queue: (case, rung) pairs without a current result, costliest first.
-        struct Job {
-            const Case* c;
-            const Rung* r;
-            RunOptions o;
-            double cost;
-            std::string packing;
-        };
-        std::vector<Job> queue;
-        for (const Case* c : cases)
-            for (const Rung* r : rungs_of(c)) {
-                RunOptions o = rung_options(*r, *c, to->out, to->cache, to->threads);
-                const Fidelity f = fidelity_for(o);
-                const std::string path = result_path(o.out_dir, c->name);
-                if (result_is_current(path, *c, f)) continue;
-                const double n = static_cast<double>(particle_count(*c, f));
-                const double horizon = f.early_stop ? 2.5 : f.max_time;  // typical flow time
-                queue.push_back(
-                    {c, r, o, n * horizon / f.time_step(), packing_path(*c, f, to->cache)});
-            }
-        std::stable_sort(queue.begin(), queue.end(),
-                         [](const Job& a, const Job& b) { return a.cost > b.cost; });
-        double total = 0;
-        for (const auto& j : queue) total += j.cost;
-        const int cores = available_cores();
-        const int jobs = to->jobs > 0 ? to->jobs : std::max(1, cores / to->threads);
-        threads_per_job(jobs, to->threads, cores);  // refuses jobs x threads > cores
-        std::printf(
-            "tradeoff: %zu case(s), %zu rung(s) in all; %zu to run, ~%.2e particle-steps "
-            "(~%.1f h at 8e6 particle-steps/s per thread, %d at once)\n",
-            cases.size(), n_rungs, queue.size(), total, total / (8e6 * to->threads * jobs) / 3600,
-            jobs);
-        if (to->list) {
-            for (const Case* c : cases) {
-                std::printf("\n%s\n", c->name.c_str());
-                for (const Rung* r : rungs_of(c)) {
-                    const RunOptions o = rung_options(*r, *c, to->out, to->cache, to->threads);
-                    const Fidelity f = fidelity_for(o);
-                    const bool cur = result_is_current(result_path(o.out_dir, c->name), *c, f);
-                    std::printf("  %-12s %-11s E %8.3g Pa  dt %9.3g s  %d period(s)  %-9s %s\n",
-                                r->name.c_str(), r->ladder.c_str(), f.particle_young(),
-                                f.time_step(), f.periods, cur ? "current" : "to run",
-                                r->label.c_str());
-                }
-            }
-            return;
-        }
-        if (!to->collect_only) {
-            std::map<pid_t, size_t> running;
-            std::vector<bool> started(queue.size(), false);
-            int failed = 0;
-            auto busy_packing = [&](const Job& j) {
-                if (std::filesystem::exists(j.packing)) return false;
-                for (const auto& [pid, k] : running)
-                    if (queue[k].packing == j.packing) return true;
-                return false;
-            };
-            for (;;) {
-                // Start what may start: a rung waits while another builds its packing.
-                for (size_t k = 0; k < queue.size() && static_cast<int>(running.size()) < jobs; ++k)
-                    if (!started[k] && !busy_packing(queue[k])) {
-                        const Job& j = queue[k];
-                        // Another trade study may have run it, or be running it, meanwhile.
-                        const std::string res = result_path(j.o.out_dir, j.c->name);
-                        if (result_is_current(res, *j.c, fidelity_for(j.o)) ||
-                            RunLock::held_elsewhere(res)) {
-                            started[k] = true;
-                            std::printf("  skipped %s / %s: done or running elsewhere\n",
-                                        j.c->name.c_str(), j.r->name.c_str());
-                            continue;
-                        }
-                        const std::string log =
-                            (std::filesystem::path(j.o.out_dir) / (j.c->name + ".log")).string();
-                        running[spawn_logged(run_command_line(j.c->name, j.o), log,
-                                             j.c->name + " / " + j.r->name)] = k;
-                        started[k] = true;
-                        std::printf("  started %s / %s (log %s)\n", j.c->name.c_str(),
-                                    j.r->name.c_str(), log.c_str());
-                        std::fflush(stdout);
-                    }
-                if (running.empty()) break;
-                int st = 0;
-                const pid_t pid = wait_child(st);
-                if (pid < 0) break;
-                const auto it = running.find(pid);
-                if (it == running.end()) continue;
-                const Job& j = queue[it->second];
-                running.erase(it);
-                const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
-                failed += !ok;
-                std::printf("  %s %s / %s\n", ok ? "finished" : "FAILED (see its log)",
-                            j.c->name.c_str(), j.r->name.c_str());
-                std::fflush(stdout);
-            }
-            if (failed) std::printf("%d rung(s) failed; they read \"failed\" below\n", failed);
-        }
-        for (const Case* c : cases) {
-            const json::Value t = collect_tradeoff(L, *c, to->out, to->cache);
-            const std::string path =
-                (std::filesystem::path(to->out) / c->name / "tradeoff.json").string();
-            std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-            json::write_file(path + ".part", t);
-            std::filesystem::rename(path + ".part", path);
-            std::printf("\n%s\nwrote %s\n", tradeoff_table(t).c_str(), path.c_str());
-        }
-    });
+    trade->callback([to]() { run_tradeoff(*to); });
+}
+
+}  // namespace
+
+void register_experiment_commands(CLI::App& app) {
+    add_list(app);
+    add_metrics(app);
+    add_run(app);
+    add_packing(app);
+    add_sweep(app);
+    add_tradeoff(app);
 }
 
 }  // namespace bb

@@ -156,132 +156,145 @@ RunOptions rung_options(const Rung& r, const Case& c, const std::string& out_roo
     return o;
 }
 
+namespace {
+
+// What one rung's result holds (or why there is none).
+struct Got {
+    std::string status = "not run";
+    std::map<std::string, double> values;
+    double wall = kNaN, psteps = kNaN;
+    json::Object settings;
+};
+
+Got read_rung(const Ladders& L, const Rung& r, const Case& c, const std::string& out_root,
+              const std::string& cache_dir) {
+    Got g;
+    const RunOptions o = rung_options(r, c, out_root, cache_dir, 1);
+    const Fidelity f = fidelity_for(o);
+    g.settings = json::Object{{"young_modulus", f.particle_young()},
+                              {"young_floor", f.young_floor},
+                              {"dt", f.time_step()},
+                              {"periods", f.periods},
+                              {"skin_diameters", f.skin_diameters},
+                              {"sample_interval", f.sample_interval},
+                              {"seed", f.seed},
+                              {"early_stop", f.early_stop},
+                              {"profile", r.profile}};
+    const std::string path = result_path(o.out_dir, c.name);
+    if (result_is_current(path, c, f)) {
+        const results::Opened opened = results::open(path, c.name);
+        const results::File& file = *opened.file;
+        for (const auto& m : L.metrics) g.values[m] = file.metric(m);
+        const double pack = file.attr("packing_time");
+        g.wall = file.attr("wall_time") - (std::isfinite(pack) ? pack : 0);
+        g.psteps = file.attr("particle_steps");
+        g.settings["dt_over_rayleigh"] = file.attr("dt_over_rayleigh");
+        const auto& strings = file.header().strings;
+        g.settings["end_reason"] =
+            strings.count("end_reason") ? strings.at("end_reason") : std::string();
+        g.settings["wall_time_includes_packing"] = !std::isfinite(pack);
+        g.status = "done";
+    } else if (RunLock::held_elsewhere(path)) {
+        g.status = "running";
+    } else if (std::filesystem::exists(path)) {
+        g.status = "stale";
+    } else if (const std::string log =
+                   (std::filesystem::path(o.out_dir) / (c.name + ".log")).string();
+               std::filesystem::exists(log)) {
+        // The run's own words: a watchdog's message says why (e.g. energy growth at a dt
+        // past the stability limit), which is the rung's result.
+        g.status = "failed (see log)";
+        std::ifstream in(log);
+        for (std::string line; std::getline(in, line);)
+            if (const auto k = line.find("error: "); k != std::string::npos)
+                g.status = "failed: " + line.substr(k + 7);
+    }
+    return g;
+}
+
+double rel(double v, double r) {
+    return std::isfinite(v) && std::isfinite(r) && r != 0 ? (v - r) / std::fabs(r) : kNaN;
+}
+
+// One rung of tradeoff.json: its settings, values and errors against the reference and base.
+json::Object rung_json(const Rung& r, const Got& g, const Got* gr, const Got* gb,
+                       const std::vector<std::string>& metrics,
+                       const std::vector<std::string>& headline) {
+    json::Object o{{"name", r.name},
+                   {"ladder", r.ladder},
+                   {"label", r.label},
+                   {"base", r.base.empty() ? json::Value() : json::Value(r.base)},
+                   {"status", g.status}};
+    for (const auto& [k, v] : g.settings) o[k] = v;
+    const bool done = g.status == "done";
+    o["wall_time"] = done ? num_or_null(g.wall) : json::Value();
+    o["particle_steps"] = done ? num_or_null(g.psteps) : json::Value();
+    o["speedup"] = done && gr ? num_or_null(gr->wall / g.wall) : json::Value();
+    json::Object values, err, eff;
+    double max_err = -1;
+    std::string max_metric;
+    for (const auto& m : metrics) {
+        const double v = done ? g.values.at(m) : kNaN;
+        values[m] = num_or_null(v);
+        const double e = gr && gr->status == "done" ? rel(v, gr->values.at(m)) : kNaN;
+        err[m] = num_or_null(e);
+        eff[m] = num_or_null(gb && gb->status == "done" ? rel(v, gb->values.at(m)) : kNaN);
+        if (std::isfinite(e) && std::count(headline.begin(), headline.end(), m) &&
+            std::fabs(e) > max_err) {
+            max_err = std::fabs(e);
+            max_metric = m;
+        }
+    }
+    o["values"] = values;
+    o["error_vs_reference"] = err;
+    o["effect_vs_base"] = eff;
+    o["max_abs_error"] = max_err >= 0 ? json::Value(max_err) : json::Value();
+    o["max_abs_error_metric"] = max_err >= 0 ? json::Value(max_metric) : json::Value();
+    return o;
+}
+
+std::string reference_note(const Ladders& L, const std::string& ref) {
+    if (ref.empty()) return "no reference rung has a current result: errors cannot be computed";
+    if (ref == L.reference.front())
+        return "reference is rung '" + ref + "' (" + L.rung(ref).label + ")";
+    std::string missing;
+    for (const auto& n : L.reference) {
+        if (n == ref) break;
+        missing += (missing.empty() ? "'" : ", '") + n + "'";
+    }
+    return "reference is rung '" + ref + "' (" + L.rung(ref).label + "): " + missing + " ha" +
+           (missing.find(',') == std::string::npos ? "s" : "ve") + " no current result";
+}
+
+}  // namespace
+
 json::Value collect_tradeoff(const Ladders& L, const Case& c, const std::string& out_root,
                              const std::string& cache_dir) {
-    struct Got {
-        std::string status = "not run";
-        std::map<std::string, double> values;
-        double wall = kNaN, psteps = kNaN;
-        json::Object settings;
-    };
     std::map<std::string, Got> got;
     const std::vector<const Rung*> mine = L.rungs_for(c.name);
     const std::vector<std::string>& headline_metrics = L.headline_for(c);
-    for (const Rung* rp : mine) {
-        const Rung& r = *rp;
-        Got g;
-        const RunOptions o = rung_options(r, c, out_root, cache_dir, 1);
-        const Fidelity f = fidelity_for(o);
-        g.settings = json::Object{{"young_modulus", f.particle_young()},
-                                  {"young_floor", f.young_floor},
-                                  {"dt", f.time_step()},
-                                  {"periods", f.periods},
-                                  {"skin_diameters", f.skin_diameters},
-                                  {"sample_interval", f.sample_interval},
-                                  {"seed", f.seed},
-                                  {"early_stop", f.early_stop},
-                                  {"profile", r.profile}};
-        const std::string path = result_path(o.out_dir, c.name);
-        if (result_is_current(path, c, f)) {
-            const results::Opened r = results::open(path, c.name);
-            const results::File& file = *r.file;
-            for (const auto& m : L.metrics) g.values[m] = file.metric(m);
-            const double pack = file.attr("packing_time");
-            g.wall = file.attr("wall_time") - (std::isfinite(pack) ? pack : 0);
-            g.psteps = file.attr("particle_steps");
-            g.settings["dt_over_rayleigh"] = file.attr("dt_over_rayleigh");
-            const auto& strings = file.header().strings;
-            g.settings["end_reason"] =
-                strings.count("end_reason") ? strings.at("end_reason") : std::string();
-            g.settings["wall_time_includes_packing"] = !std::isfinite(pack);
-            g.status = "done";
-        } else if (RunLock::held_elsewhere(path)) {
-            g.status = "running";
-        } else if (std::filesystem::exists(path)) {
-            g.status = "stale";
-        } else if (const std::string log =
-                       (std::filesystem::path(o.out_dir) / (c.name + ".log")).string();
-                   std::filesystem::exists(log)) {
-            // The run's own words: a watchdog's message says why (e.g. energy growth at a dt
-            // past the stability limit), which is the rung's result.
-            g.status = "failed (see log)";
-            std::ifstream in(log);
-            for (std::string line; std::getline(in, line);)
-                if (const auto k = line.find("error: "); k != std::string::npos)
-                    g.status = "failed: " + line.substr(k + 7);
-        }
-        got[r.name] = std::move(g);
-    }
+    for (const Rung* r : mine) got[r->name] = read_rung(L, *r, c, out_root, cache_dir);
     std::string ref;
     for (const auto& n : L.reference)
         if (got[n].status == "done") {
             ref = n;
             break;
         }
-    auto rel = [](double v, double r) {
-        return std::isfinite(v) && std::isfinite(r) && r != 0 ? (v - r) / std::fabs(r) : kNaN;
-    };
     json::Array rungs;
-    for (const Rung* rp : mine) {
-        const Rung& r = *rp;
-        const Got& g = got[r.name];
-        json::Object o{{"name", r.name},
-                       {"ladder", r.ladder},
-                       {"label", r.label},
-                       {"base", r.base.empty() ? json::Value() : json::Value(r.base)},
-                       {"status", g.status}};
-        for (const auto& [k, v] : g.settings) o[k] = v;
-        const bool done = g.status == "done";
-        o["wall_time"] = done ? num_or_null(g.wall) : json::Value();
-        o["particle_steps"] = done ? num_or_null(g.psteps) : json::Value();
+    for (const Rung* r : mine) {
         const Got* gr = ref.empty() ? nullptr : &got[ref];
-        const Got* gb = r.base.empty() ? nullptr : &got[r.base];
-        o["speedup"] = done && gr ? num_or_null(gr->wall / g.wall) : json::Value();
-        json::Object values, err, eff;
-        double max_err = -1;
-        std::string max_metric;
-        for (const auto& m : L.metrics) {
-            const double v = done ? g.values.at(m) : kNaN;
-            values[m] = num_or_null(v);
-            const double e = gr && gr->status == "done" ? rel(v, gr->values.at(m)) : kNaN;
-            err[m] = num_or_null(e);
-            eff[m] = num_or_null(gb && gb->status == "done" ? rel(v, gb->values.at(m)) : kNaN);
-            if (std::isfinite(e) &&
-                std::count(headline_metrics.begin(), headline_metrics.end(), m) &&
-                std::fabs(e) > max_err) {
-                max_err = std::fabs(e);
-                max_metric = m;
-            }
-        }
-        o["values"] = values;
-        o["error_vs_reference"] = err;
-        o["effect_vs_base"] = eff;
-        o["max_abs_error"] = max_err >= 0 ? json::Value(max_err) : json::Value();
-        o["max_abs_error_metric"] = max_err >= 0 ? json::Value(max_metric) : json::Value();
-        rungs.push_back(o);
+        const Got* gb = r->base.empty() ? nullptr : &got[r->base];
+        rungs.push_back(rung_json(*r, got[r->name], gr, gb, L.metrics, headline_metrics));
     }
     json::Array metrics, headline;
     for (const auto& m : L.metrics) metrics.push_back(m);
     for (const auto& m : headline_metrics) headline.push_back(m);
-    std::string note;
-    if (ref.empty())
-        note = "no reference rung has a current result: errors cannot be computed";
-    else if (ref != L.reference.front()) {
-        std::string missing;
-        for (const auto& n : L.reference) {
-            if (n == ref) break;
-            missing += (missing.empty() ? "'" : ", '") + n + "'";
-        }
-        note = "reference is rung '" + ref + "' (" + L.rung(ref).label + "): " + missing + " ha" +
-               (missing.find(',') == std::string::npos ? "s" : "ve") + " no current result";
-    } else
-        note = "reference is rung '" + ref + "' (" + L.rung(ref).label + ")";
     return json::Object{{"case", c.name},
                         {"generated", now_utc()},
                         {"revision", git_revision()},
                         {"machine", machine()},
                         {"reference", ref.empty() ? json::Value() : json::Value(ref)},
-                        {"reference_note", note},
+                        {"reference_note", reference_note(L, ref)},
                         {"metrics", metrics},
                         {"headline_metrics", headline},
                         {"rungs", rungs}};

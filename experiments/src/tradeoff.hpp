@@ -58,4 +58,15 @@ std::string profile_measurement(const Fidelity& f);
 // The table `bafflebench tradeoff` prints.
 std::string tradeoff_table(const json::Value& t);
 
+// `bafflebench tradeoff`: which cases, rungs and ladders, and how to run them.
+struct TradeRequest {
+    std::vector<std::string> cases, rungs, ladders;
+    int jobs = 0, threads = 1;
+    std::string out = "results/tradeoff", cache = "cache";
+    bool list = false, collect_only = false;
+};
+// Lists, runs (the rungs without a current result, costliest first, a packing built once) and
+// collects the trade study into <out>/<case>/tradeoff.json (tradeoff_run.cpp).
+void run_tradeoff(const TradeRequest& request);
+
 }  // namespace bb::exp

@@ -1,0 +1,68 @@
+#include "scene.hpp"
+
+#include <cmath>
+
+#include "paper.hpp"
+
+namespace bb::exp {
+
+namespace {
+engine::SimulationConfig scene_config(const Case& c, const Fidelity& f, int threads, double W) {
+    engine::SimulationConfig cfg;
+    cfg.dt = f.time_step();
+    const double th = c.slope_deg * M_PI / 180;
+    const double g = paper::kGravity;
+    cfg.gravity = {g * std::sin(th), 0, -g * std::cos(th)};
+    cfg.skin = f.run_skin_diameters() * c.min_diameter();
+    cfg.periodic_y = true;
+    cfg.y_lo = -0.5 * W;
+    cfg.y_hi = 0.5 * W;
+    cfg.outlet = true;
+    cfg.outlet_x = flume::kEndX;
+    // Energy ledger only where a metric needs it: the energy figures (2, 3) use monodisperse runs.
+    cfg.ledger = c.family == "mono";
+    cfg.datum = {flume::kEndX, 0, 0};
+    cfg.threads = threads;
+    cfg.force_dt = f.force_dt;
+    // The engine's watchdogs at their default limits (overlap 0.3 R, energy growth 10 % of E_0,
+    // non-finite state) stop the run naming the case; the energy is checked as often as sampled.
+    // Nothing is written then: the results file is written only at the end.
+    cfg.label = c.name;
+    cfg.energy_check_interval = f.sample_interval;
+    return cfg;
+}
+}  // namespace
+
+FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int threads) {
+    int mp, mf, mb;
+    engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
+    FlumeScene s;
+    s.width = f.width();
+    const engine::SimulationConfig cfg = scene_config(c, f, threads, s.width);
+    s.ledger = cfg.ledger;
+    s.sim = std::make_unique<engine::Simulation>(mt, cfg);
+    engine::Simulation& sim = *s.sim;
+    sim.add_box({-0.05, -1, -0.05}, {flume::kEndX, 1, 0}, mf, "flume");  // base, ends at the outlet
+    sim.add_plane({0, 0, 0}, {1, 0, 0}, mf, "flume");                    // back wall
+    if (c.baffles()) {
+        for (int row = 0; row < 2; ++row) {
+            const double x0 = row == 0 ? flume::kR1X : flume::kR2X;
+            for (double yc : baffle_centres(row + 1, f.periods))
+                s.rows[row].push_back(sim.add_box(
+                    {x0, yc - 0.5 * flume::kBaffleSize, 0},
+                    {x0 + flume::kBaffleSize, yc + 0.5 * flume::kBaffleSize, flume::kBaffleHeight},
+                    mb, "baffle"));
+        }
+    }
+    s.row_of_wall.assign(sim.walls().size(), -1);
+    for (int row = 0; row < 2; ++row)
+        for (int w : s.rows[row]) s.row_of_wall[static_cast<size_t>(w)] = row;
+    for (size_t i = 0; i < pk.pos.size(); ++i)
+        sim.add_particle(pk.pos[i], pk.radius[i], mp, pk.species[i]);
+    s.dt_over_rayleigh = sim.dt_over_rayleigh();
+    s.width_scale = flume::kPaperWidth / s.width;
+    s.e0 = sim.potential_energy() + sim.kinetic_energy();
+    return s;
+}
+
+}  // namespace bb::exp
