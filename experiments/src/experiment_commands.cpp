@@ -69,11 +69,17 @@ void add_metrics(CLI::App& app) {
         "List every probe and metric: its definition, unit, the series it reads and the table "
         "cells / claims it feeds (the registry of experiments/metrics/).");
     auto metrics_json = std::make_shared<bool>(false);
+    auto metrics_md = std::make_shared<bool>(false);
     mcmd->add_flag("--json", *metrics_json, "print JSON");
-    mcmd->callback([metrics_json]() {
+    mcmd->add_flag("--markdown", *metrics_md,
+                   "print the Markdown tables experiments/README.md carries between its registry "
+                   "markers");
+    mcmd->callback([metrics_json, metrics_md]() {
         const std::string ref_dir = ref::reference_dir();
         if (*metrics_json)
             std::cout << json::dump(metrics::registry_json(ref_dir)) << "\n";
+        else if (*metrics_md)
+            std::cout << metrics::registry_markdown(ref_dir);
         else
             std::cout << metrics::registry_text(ref_dir);
     });
