@@ -59,6 +59,7 @@ class NeighborList {
     const std::vector<Vec3>& springs() const { return xi_; }
 
   private:
+    friend struct StateAccess;        // checkpoints (checkpoint.cpp)
     std::vector<int64_t> row_start_;  // CSR: row i is nbr_[row_start_[i] .. row_start_[i+1])
     std::vector<int32_t> nbr_;
     std::vector<Vec3> xi_;

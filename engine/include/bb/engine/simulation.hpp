@@ -9,6 +9,7 @@
 // (neighbor_list.hpp) and the wall-contact slots.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bb/engine/boundaries.hpp"
@@ -142,11 +143,25 @@ class Simulation {
         need_rebuild_ = true;
         energy_ref_set_ = false;
     }
+    // Checkpoints (engine/README.md, "Checkpoints"): everything that determines the future of
+    // the run — materials, the physical configuration, particles (every array, ids, springs),
+    // walls, the neighbour list with its springs and build positions, time, step counters,
+    // ledger, stats, the energy watchdog's reference and the rebuild schedule — as bytes or a
+    // file. restore_state() replaces this Simulation's state with a saved one; it keeps this
+    // Simulation's label, thread settings and watchdog limits. Continuing a restored run is
+    // bitwise identical to continuing the saved one, walls added after the restore included.
+    // A state that is not one (truncated, corrupt, another version) is a bb::UserError.
+    std::string save_state() const;
+    void restore_state(std::string_view bytes);
+    void save_state_file(const std::string& path) const;  // atomically (temporary + rename)
+    void restore_state_file(const std::string& path);
+
     // Direct access for scene set-up (e.g. to zero velocities after settling). Call invalidate()
     // after changing positions or velocities.
     Particles& particles_mut() { return p_; }
 
   private:
+    friend struct StateAccess;  // checkpoints (checkpoint.cpp)
     void dispatch_forces();
     void rebuild();
     // Steps of rebuild(): the particles that stay, wrapped, with their bounding box.
