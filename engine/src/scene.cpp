@@ -7,6 +7,7 @@
 
 #include "io/error.hpp"
 #include "io/h5.hpp"
+#include "io/overlaps.hpp"
 
 namespace bb::engine {
 
@@ -63,6 +64,46 @@ long long block_count(const Vec3& lo, const Vec3& hi, double r, double s) {
     return total > 9e18 ? static_cast<long long>(9e18) : static_cast<long long>(total);
 }
 constexpr long long kMaxSceneParticles = 20'000'000;  // ~5 GB of particle and neighbour data
+
+// Where each sphere of a scene came from, to name it in an error: particles[k], or sphere m of
+// blocks[k].
+struct Origin {
+    bool block = false;
+    size_t list = 0, index = 0;
+};
+std::string name_of(const Origin& o) {
+    return o.block ? "sphere " + std::to_string(o.index) + " of " + entry("blocks", o.list)
+                   : entry("particles", o.list);
+}
+std::string pct(double r) { return std::to_string(std::lround(100 * r)) + " %"; }
+
+// The start state: spheres overlapping each other or reaching into a wall by more than the
+// overlap watchdog's limit would stop the run at its first step with advice about stiffness and
+// time step; name them instead.
+void check_start_state(const Simulation& sim, const std::vector<double>& xyz,
+                       const std::vector<double>& radius, const std::vector<Origin>& origin) {
+    const SimulationConfig& cfg = sim.config();
+    const double limit = cfg.max_overlap_ratio;
+    if (!(limit > 0)) return;  // the watchdog is off: overlaps are the scene's intent
+    const std::string hint = " (limit " + pct(limit) + ", max_overlap_ratio): move them apart";
+    const auto o = io::find_overlaps({&xyz, &radius, cfg.periodic_y, cfg.y_lo, cfg.y_hi}, limit, 1);
+    if (!o.empty())
+        throw UserError(name_of(origin[o[0].i]) + " and " + name_of(origin[o[0].j]) +
+                        " overlap by " + pct(o[0].ratio) + " of the smaller radius at the start" +
+                        hint);
+    for (size_t w = 0; w < sim.walls().size(); ++w)
+        for (size_t i = 0; i < radius.size(); ++i) {
+            const Vec3 c{xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+            double dist = 0;
+            Vec3 n;
+            if (!wall_gap(sim.walls()[w], c, radius[i], dist, n)) continue;
+            const double ratio = (radius[i] - dist) / radius[i];
+            if (ratio > limit)
+                throw UserError(name_of(origin[i]) + " reaches " + pct(ratio) +
+                                " of its radius into " + entry("walls", w) + " (" +
+                                sim.walls()[w].tag + ") at the start" + hint);
+        }
+}
 }  // namespace
 
 Simulation build_scene(const json::Value& scene) {
@@ -120,6 +161,13 @@ Simulation build_scene(const json::Value& scene) {
     // meet (two particles of one material, or one of each of two) and each with every wall
     // material must have a `pairs` entry. A single particle needs no particle pair.
     std::map<int, long long> particle_materials;
+    std::vector<double> xyz, radii;
+    std::vector<Origin> origin;
+    auto placed = [&](const Vec3& x, double r, const Origin& o) {
+        xyz.insert(xyz.end(), {x.x, x.y, x.z});
+        radii.push_back(r);
+        origin.push_back(o);
+    };
     if (scene.has("particles")) {
         const auto& list = scene.at("particles").array("particles");
         for (size_t k = 0; k < list.size(); ++k) {
@@ -129,10 +177,11 @@ Simulation build_scene(const json::Value& scene) {
             const int m = material_index(mt, p, what);
             particle_materials[m] += 1;
             try {
-                sim.add_particle(vec(p.at("pos"), what + ".pos"),
-                                 p.at("radius").number(what + ".radius"), m,
-                                 static_cast<int>(p.get("species", 0.0)), vec_or(p, "vel", {}),
-                                 vec_or(p, "omega", {}));
+                const Vec3 x = vec(p.at("pos"), what + ".pos");
+                const double r = p.at("radius").number(what + ".radius");
+                sim.add_particle(x, r, m, static_cast<int>(p.get("species", 0.0)),
+                                 vec_or(p, "vel", {}), vec_or(p, "omega", {}));
+                placed(x, r, {false, k, 0});
             } catch (const UserError& e) {
                 throw UserError(what + ": " + e.what());
             }
@@ -166,11 +215,20 @@ Simulation build_scene(const json::Value& scene) {
             particle_materials[m] += count;
             std::mt19937_64 rng(static_cast<unsigned long>(b.get("seed", 1.0)));
             std::uniform_real_distribution<double> u(-jit, jit);
+            const int species = static_cast<int>(b.get("species", 0.0));
+            size_t made = 0;
             for (double z = lo.z + r; z <= hi.z - r + 1e-12; z += s)
                 for (double x = lo.x + r; x <= hi.x - r + 1e-12; x += s)
-                    for (double y = lo.y + r; y <= hi.y - r + 1e-12; y += s)
-                        sim.add_particle({x + u(rng), y + u(rng), z}, r, m,
-                                         static_cast<int>(b.get("species", 0.0)));
+                    for (double y = lo.y + r; y <= hi.y - r + 1e-12; y += s) {
+                        const Vec3 at{x + u(rng), y + u(rng), z};
+                        try {
+                            sim.add_particle(at, r, m, species);
+                        } catch (const UserError& e) {
+                            throw UserError("sphere " + std::to_string(made) + " of " + what +
+                                            ": " + e.what());
+                        }
+                        placed(at, r, {true, k, made++});
+                    }
         }
     }
     for (const auto& [a, na] : particle_materials)
@@ -192,6 +250,7 @@ Simulation build_scene(const json::Value& scene) {
             else
                 throw UserError("walls.type: '" + type + "' is not plane or box");
         }
+    check_start_state(sim, xyz, radii, origin);
     return sim;
 }
 
