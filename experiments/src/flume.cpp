@@ -11,6 +11,8 @@
 #include "hash.hpp"
 #include "io/error.hpp"
 #include "io/h5.hpp"
+#include "io/overlaps.hpp"
+#include "process.hpp"
 
 namespace bb::exp {
 
@@ -42,33 +44,6 @@ std::vector<double> baffle_centres(int row, int periods) {
 namespace {
 // Bump when the preparation procedure changes: old cache files then no longer match.
 constexpr int kPrepVersion = 3;
-
-std::string packing_key(const Case& c, const Fidelity& f) {
-    char buf[512];
-    std::string mix;
-    for (const auto& s : c.mix) {
-        std::snprintf(buf, sizeof buf, "%.6g:%.6g;", s.diameter, s.mass_fraction);
-        mix += buf;
-    }
-    std::snprintf(buf, sizeof buf,
-                  "prep=%d mix=%s periods=%d mass_scale=%.6g young=%.6g dt=%.6g skin=%.6g "
-                  "settle_max=%.6g seed=%d",
-                  kPrepVersion, mix.c_str(), f.periods, f.mass_scale, f.young_factor(),
-                  f.nominal_time_step(), f.skin_diameters, f.settle_max_time, f.seed);
-    std::string key = buf;
-    // The packing touches particles and the flume's walls: the floor matters only where it lifts
-    // one of their moduli.
-    int mp, mf, mb;
-    const engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
-    const engine::MaterialTable bare = table1_materials(f.young_factor(), 0, mp, mf, mb);
-    for (int m : {mp, mf})
-        if (mt.material(m).young != bare.material(m).young) {
-            std::snprintf(buf, sizeof buf, " %s_young=%.6g", mt.material(m).name.c_str(),
-                          mt.material(m).young);
-            key += buf;
-        }
-    return key;
-}
 
 Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose) {
     int mp, mf, mb;
@@ -159,6 +134,33 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
 }
 }  // namespace
 
+std::string packing_key(const Case& c, const Fidelity& f) {
+    char buf[512];
+    std::string mix;
+    for (const auto& s : c.mix) {
+        std::snprintf(buf, sizeof buf, "%.6g:%.6g;", s.diameter, s.mass_fraction);
+        mix += buf;
+    }
+    std::snprintf(buf, sizeof buf,
+                  "prep=%d mix=%s periods=%d mass_scale=%.6g young=%.6g dt=%.6g skin=%.6g "
+                  "settle_max=%.6g seed=%d",
+                  kPrepVersion, mix.c_str(), f.periods, f.mass_scale, f.young_factor(),
+                  f.nominal_time_step(), f.skin_diameters, f.settle_max_time, f.seed);
+    std::string key = buf;
+    // The packing touches particles and the flume's walls: the floor matters only where it lifts
+    // one of their moduli.
+    int mp, mf, mb;
+    const engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
+    const engine::MaterialTable bare = table1_materials(f.young_factor(), 0, mp, mf, mb);
+    for (int m : {mp, mf})
+        if (mt.material(m).young != bare.material(m).young) {
+            std::snprintf(buf, sizeof buf, " %s_young=%.6g", mt.material(m).name.c_str(),
+                          mt.material(m).young);
+            key += buf;
+        }
+    return key;
+}
+
 std::vector<long> species_counts(const Case& c, const Fidelity& f) {
     const double mass = flume::kPaperMass * f.width() / flume::kPaperWidth * f.mass_scale;
     std::vector<long> n;
@@ -182,42 +184,73 @@ std::string packing_path(const Case& c, const Fidelity& f, const std::string& ca
         .string();
 }
 
-Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
-                        bool verbose) {
-    const std::string key = packing_key(c, f);
-    const std::string path = packing_path(c, f, cache_dir);
-    if (std::filesystem::exists(path)) {
-        try {
-            h5::File file = h5::File::open(path);
-            if (file.has_attr("complete") && file.attr_double("complete") == 1 &&
-                file.attr_string("key") == key) {
-                Packing p;
-                p.key = key;
-                size_t rows = 0, cols = 0;
-                auto x = file.read2d("position", rows, cols);
-                p.radius = file.read("radius");
-                auto sp = file.read_int("species");
-                if (cols != 3 || rows != p.radius.size() || rows != sp.size())
-                    throw UserError("malformed packing cache");
-                for (size_t i = 0; i < rows; ++i) {
-                    p.pos.push_back({x[3 * i], x[3 * i + 1], x[3 * i + 2]});
-                    p.species.push_back(static_cast<int>(sp[i]));
-                }
-                p.height = file.attr_double("height");
-                p.settle_time = file.attr_double("settle_time");
-                if (verbose)
-                    std::printf("packing %s: from cache %s (%zu spheres)\n", c.size_key().c_str(),
-                                path.c_str(), p.pos.size());
-                return p;
-            }
-        } catch (const UserError&) {
-            // fall through: rebuild a cache we cannot trust
-        }
-        if (verbose)
-            std::printf("packing cache %s is stale or partial: rebuilding\n", path.c_str());
+namespace {
+uint64_t packing_checksum(const std::vector<double>& x, const std::vector<double>& radius,
+                          const std::vector<long long>& species, const std::string& key) {
+    uint64_t h = fnv1a(x.data(), x.size() * sizeof(double));
+    h = fnv1a(radius.data(), radius.size() * sizeof(double), h);
+    h = fnv1a(species.data(), species.size() * sizeof(long long), h);
+    return fnv1a(key.data(), key.size(), h);
+}
+
+std::string pct(double ratio) { return std::to_string(std::lround(100 * ratio)) + " %"; }
+
+// The deepest reach of a sphere into the block's walls, as a share of its radius, or "".
+std::string wall_problem(const Packing& p, const Fidelity& f, double limit) {
+    const double W = f.width();
+    for (size_t i = 0; i < p.pos.size(); ++i) {
+        const Vec3& x = p.pos[i];
+        const double r = p.radius[i];
+        const std::pair<const char*, double> gaps[] = {{"the base", x.z},
+                                                       {"the back wall", x.x},
+                                                       {"the gate", flume::kGateX - x.x},
+                                                       {"a side wall", x.y + 0.5 * W},
+                                                       {"a side wall", 0.5 * W - x.y}};
+        for (const auto& [wall, gap] : gaps)
+            if ((r - gap) / r > limit)
+                return "sphere " + std::to_string(i) + " reaches " + pct((r - gap) / r) +
+                       " of its radius into " + wall + " (limit " + pct(limit) + ")";
     }
-    Packing p = make_packing(c, f, threads, verbose);
-    p.key = key;
+    return "";
+}
+}  // namespace
+
+std::string packing_problem(const Packing& p, const Case& c, const Fidelity& f) {
+    const size_t n = p.pos.size();
+    if (p.radius.size() != n || p.species.size() != n) return "its arrays differ in length";
+    const std::vector<long> want = species_counts(c, f);
+    std::vector<long> have(want.size(), 0);
+    for (size_t i = 0; i < n; ++i) {
+        const int k = p.species[i];
+        if (k < 0 || static_cast<size_t>(k) >= want.size())
+            return "sphere " + std::to_string(i) + " has species " + std::to_string(k) +
+                   ", the case has " + std::to_string(want.size());
+        ++have[static_cast<size_t>(k)];
+        const double r = 0.5 * c.mix[static_cast<size_t>(k)].diameter;
+        if (!(std::fabs(p.radius[i] - r) <= 1e-9 * r))
+            return "sphere " + std::to_string(i) + " has radius " + std::to_string(p.radius[i]) +
+                   " m, its species " + std::to_string(r) + " m";
+        if (!std::isfinite(p.pos[i].x) || !std::isfinite(p.pos[i].y) || !std::isfinite(p.pos[i].z))
+            return "sphere " + std::to_string(i) + " has a non-finite position";
+    }
+    for (size_t k = 0; k < want.size(); ++k)
+        if (have[k] != want[k])
+            return "it holds " + std::to_string(have[k]) + " spheres of species " +
+                   std::to_string(k) + ", the case " + std::to_string(want[k]);
+    const double limit = engine::SimulationConfig{}.max_overlap_ratio;
+    if (std::string w = wall_problem(p, f, limit); !w.empty()) return w;
+    std::vector<double> xyz;
+    xyz.reserve(3 * n);
+    for (const Vec3& x : p.pos) xyz.insert(xyz.end(), {x.x, x.y, x.z});
+    const auto o = io::find_overlaps({&xyz, &p.radius}, limit, 1);
+    if (!o.empty())
+        return "spheres " + std::to_string(o[0].i) + " and " + std::to_string(o[0].j) +
+               " overlap by " + pct(o[0].ratio) + " of the smaller radius (limit " + pct(limit) +
+               ")";
+    return "";
+}
+
+void write_packing_cache(const std::string& path, const Packing& p) {
     h5::AtomicFile out(path);
     h5::File& file = out.file();
     std::vector<double> x;
@@ -229,11 +262,99 @@ Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cac
     file.write2d("position", x, p.pos.size(), 3);
     file.write("radius", p.radius);
     file.write_int("species", sp);
-    file.attr("key", key);
+    file.attr("key", p.key);
     file.attr("height", p.height);
     file.attr("settle_time", p.settle_time);
+    file.attr("checksum", hex16(packing_checksum(x, p.radius, sp, p.key)));
     file.attr("complete", 1.0);
     out.commit();
+}
+
+std::optional<Packing> read_packing_cache(const std::string& path, const Case& c, const Fidelity& f,
+                                          std::string& why, bool& no_checksum) {
+    no_checksum = false;
+    if (!std::filesystem::exists(path)) {
+        why = "does not exist";
+        return std::nullopt;
+    }
+    Packing p;
+    p.key = packing_key(c, f);
+    try {
+        h5::File file = h5::File::open(path);
+        if (!file.has_attr("complete") || file.attr_double("complete") != 1) {
+            why = "is partial";
+            return std::nullopt;
+        }
+        if (file.attr_string("key") != p.key) {
+            why = "is stale (prepared for other settings)";
+            return std::nullopt;
+        }
+        size_t rows = 0, cols = 0;
+        const auto x = file.read2d("position", rows, cols);
+        p.radius = file.read("radius");
+        const auto sp = file.read_int("species");
+        if (cols != 3 || rows != p.radius.size() || rows != sp.size()) {
+            why = "is malformed (its arrays differ in shape)";
+            return std::nullopt;
+        }
+        no_checksum = !file.has_attr("checksum");
+        if (!no_checksum &&
+            file.attr_string("checksum") != hex16(packing_checksum(x, p.radius, sp, p.key))) {
+            why = "is corrupt: its data changed after it was written (checksum mismatch)";
+            return std::nullopt;
+        }
+        for (size_t i = 0; i < rows; ++i) {
+            p.pos.push_back({x[3 * i], x[3 * i + 1], x[3 * i + 2]});
+            p.species.push_back(static_cast<int>(sp[i]));
+        }
+        p.height = file.attr_double("height");
+        p.settle_time = file.attr_double("settle_time");
+    } catch (const UserError& e) {
+        why = std::string("cannot be read (") + e.what() + ")";
+        return std::nullopt;
+    }
+    if (const std::string bad = packing_problem(p, c, f); !bad.empty()) {
+        why = "is not a valid start: " + bad;
+        return std::nullopt;
+    }
+    return p;
+}
+
+Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
+                        bool verbose) {
+    const std::string path = packing_path(c, f, cache_dir);
+    auto loaded = [&](const Packing& p) {
+        if (verbose)
+            std::printf("packing %s: from cache %s (%zu spheres)\n", c.size_key().c_str(),
+                        path.c_str(), p.pos.size());
+        return p;
+    };
+    std::string why;
+    bool no_checksum = false;
+    if (auto p = read_packing_cache(path, c, f, why, no_checksum); p && !no_checksum)
+        return loaded(*p);
+    // Preparing (or upgrading) a cache file: one process at a time; whoever waited finds the
+    // file the other one wrote.
+    const FileLock lock(path + ".lock", verbose ? "packing " + c.size_key() +
+                                                      ": another process is preparing " + path +
+                                                      "; waiting for it"
+                                                : "");
+    if (auto p = read_packing_cache(path, c, f, why, no_checksum)) {
+        if (no_checksum) {
+            write_packing_cache(path, *p);
+            if (verbose)
+                std::printf("packing cache %s: checked and given a checksum\n", path.c_str());
+        }
+        return loaded(*p);
+    }
+    if (verbose && why != "does not exist")
+        std::printf("packing cache %s %s: rebuilding it\n", path.c_str(), why.c_str());
+    Packing p = make_packing(c, f, threads, verbose);
+    p.key = packing_key(c, f);
+    if (const std::string bad = packing_problem(p, c, f); !bad.empty())
+        throw UserError(c.name + ": the packing just prepared is not a valid start (" + bad +
+                        "); nothing was cached");
+    write_packing_cache(path, p);
     return p;
 }
 

@@ -3,6 +3,7 @@
 // base z = 0, x downslope, y across. Block from x = 0 (back wall) to the gate at x = 0.4 m;
 // R1's upstream face 1.9 m downstream of the gate; R2 L_B = 0.21 m behind R1; distal end (outlet)
 // at x = 4.0 m; energy datum at the distal end (x = 4, z = 0), as the paper's Eq. 3.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,16 +49,38 @@ struct Packing {
     std::string key;  // everything it depends on
 };
 
-// Loads the packing from the cache (cache/packing-<size>-<hash>.h5) or makes it and caches it.
-// A cache file whose stored key differs, or that is incomplete, is never used.
 // Spheres per species of the case's packing (Table 2 read as mass fractions, the simulated width's
 // share of the paper's mass): what the packing holds and what sweep and tradeoff estimate with.
 std::vector<long> species_counts(const Case& c, const Fidelity& f);
 long particle_count(const Case& c, const Fidelity& f);
 
+// Everything the packing of (c, f) depends on, stored in its cache file.
+std::string packing_key(const Case& c, const Fidelity& f);
 // The cache file the packing of (c, f) is stored in.
 std::string packing_path(const Case& c, const Fidelity& f, const std::string& cache_dir);
+
+// Loads the packing from the cache (cache/packing-<size>-<hash>.h5) or makes it and caches it.
+// A cache file is used only when it is complete, its stored key is this packing's, its checksum
+// matches its data and its spheres are a valid start (packing_problem); any other is rebuilt,
+// saying why. One process at a time prepares a cache file (a lock, <file>.lock): a second one
+// waits for it and then loads what it wrote. A cache file of an older version without a checksum
+// is used if its spheres are valid, and gets one.
 Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
                         bool verbose);
+
+// The cache file format: datasets position (N x 3), radius, species; attributes key, height,
+// settle_time, checksum (FNV-1a of the three datasets' bytes and the key, 16 hex digits),
+// complete = 1. Written atomically.
+void write_packing_cache(const std::string& path, const Packing& p);
+// The packing stored in `path` for (c, f), or nothing with the reason in `why` (missing, stale,
+// partial, checksum mismatch, or the packing_problem). `no_checksum` is set for an older file
+// that has none (returned when its spheres are valid).
+std::optional<Packing> read_packing_cache(const std::string& path, const Case& c, const Fidelity& f,
+                                          std::string& why, bool& no_checksum);
+// Why `p` cannot start a run of (c, f), naming the spheres ("" when it can): sphere counts and
+// radii per species, finite positions, no sphere reaching into the block's walls (base, back wall,
+// gate, side walls) or into another sphere by more than the engine's overlap limit (0.3 of the
+// smaller radius: the overlap watchdog would stop the run at its first step).
+std::string packing_problem(const Packing& p, const Case& c, const Fidelity& f);
 
 }  // namespace bb::exp

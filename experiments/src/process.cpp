@@ -145,6 +145,30 @@ bool reap_ended(std::map<pid_t, std::string>& live) {
 }
 }  // namespace
 
+FileLock::FileLock(const std::string& path, const std::string& waiting_note) {
+    const auto dir = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+        throw UserError("cannot create the lock file " + path + ": " + std::strerror(errno));
+    if (flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+    if (!waiting_note.empty()) {
+        std::printf("%s\n", waiting_note.c_str());
+        std::fflush(stdout);
+    }
+    while (flock(fd_, LOCK_EX) != 0)
+        if (errno != EINTR) {
+            const std::string err = std::strerror(errno);
+            ::close(fd_);
+            throw UserError("cannot lock " + path + ": " + err);
+        }
+}
+
+FileLock::~FileLock() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
 void unblock_signals_in_child() {
     sigset_t none;
     sigemptyset(&none);

@@ -36,6 +36,20 @@ pid_t spawn_logged(const std::vector<std::string>& args, const std::string& log,
 // status, or -1 when there is none. Never returns once a stopping signal has arrived.
 pid_t wait_child(int& status);
 
+// An exclusive advisory lock (flock) on `path` (created), held for the object's life and
+// released when the process ends, however it ends. Blocks while another process holds it,
+// printing `waiting_note` first when that is not empty.
+class FileLock {
+  public:
+    FileLock(const std::string& path, const std::string& waiting_note);
+    ~FileLock();
+    FileLock(const FileLock&) = delete;
+    FileLock& operator=(const FileLock&) = delete;
+
+  private:
+    int fd_ = -1;
+};
+
 // Signals: call first in main, before any other thread exists (OpenMP's pool included).
 // SIGINT, SIGTERM and SIGHUP are blocked in every thread and a thread waits for them. On the
 // first one it: starts no more children; sends the signal to every child of spawn_logged and
