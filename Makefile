@@ -2,6 +2,7 @@
 #   make quick       the reduced study (installs dependencies first if missing)
 #   make test        build and run the fast tests (installs dependencies first if missing)
 #   make reproduce   the full 96-case study (FIDELITY=paper JOBS=1 by default)
+#   make plan        what `make reproduce` would run, in what order, and its estimate (runs nothing)
 #   make bench       engine speed on the standard dense chute
 #   make deps        install the Debian packages we need (as root)
 BUILD    ?= build
@@ -11,7 +12,7 @@ RESULTS  ?= results
 NPROC    := $(shell nproc 2>/dev/null || echo 2)
 BIN      := $(BUILD)/experiments/bafflebench
 
-.PHONY: all deps build test test-heavy quick reproduce bench format clean
+.PHONY: all deps build test test-heavy quick reproduce plan bench format clean
 
 all: build
 
@@ -48,6 +49,9 @@ else
 	$(BIN) fit --source results --results $(RESULTS) --json $(RESULTS)/fit.json
 	$(BIN) report --results $(RESULTS) --out reports/out
 endif
+
+plan: build
+	$(BIN) sweep --set full --fidelity $(FIDELITY) --jobs $(JOBS) --out $(RESULTS) --dry-run
 
 bench: build
 	$(BIN) bench --threads 1

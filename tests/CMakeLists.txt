@@ -32,6 +32,10 @@ bb_test_area(reports bb_reports bb_experiments)
 add_test(NAME e2e_smoke COMMAND ${CMAKE_SOURCE_DIR}/scripts/e2e_smoke.sh $<TARGET_FILE:bafflebench>)
 set_tests_properties(e2e_smoke PROPERTIES LABELS "unit;e2e" TIMEOUT 600)
 
+# The real program under a full disk, SIGTERM and SIGKILL to a sweep, and two sweeps at once.
+add_test(NAME reliability_e2e COMMAND ${CMAKE_SOURCE_DIR}/scripts/reliability_e2e.sh $<TARGET_FILE:bafflebench>)
+set_tests_properties(reliability_e2e PROPERTIES LABELS "unit;e2e" TIMEOUT 300)
+
 # A real single-node Slurm (slurm-wlm + munge, started and stopped by the script) runs a job
 # array through the generated scripts; it prints SKIP when Slurm is not installed or not root.
 add_test(NAME slurm_integration COMMAND ${CMAKE_SOURCE_DIR}/scripts/slurm_integration_test.sh

@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# Reliability end-to-end (CTest `reliability_e2e`, issue 15): the real program under a full disk,
+# SIGTERM and SIGKILL to a sweep, and a second sweep on a folder a first one is running in.
+# Smoke fidelity, one thread, runs cut short: about half a minute.
+set -euo pipefail
+BIN=$1
+WORK=$(mktemp -d)
+started=()
+cleanup() {
+  for p in "${started[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+R=$WORK/results
+C=$WORK/cache
+CASE=mono-d10-a35-free
+LOG=$R/$CASE.log
+fail() {
+  echo "reliability_e2e: FAIL: $*"
+  for f in "$WORK"/*.out "$LOG"; do [ -f "$f" ] && { echo "--- $f"; tail -n 15 "$f"; }; done
+  exit 1
+}
+# Polls a condition for up to $1 seconds.
+wait_for() { local t=$1; shift; for _ in $(seq 1 $((t * 10))); do "$@" && return 0; sleep 0.1; done; return 1; }
+alive() { kill -0 "$1" 2>/dev/null && ! grep -q '^State:.*Z' "/proc/$1/status" 2>/dev/null; }
+stepping() { grep -q "dt/T_R" "$LOG" 2>/dev/null; }
+child_of() { cat "/proc/$1/task/$1/children" 2>/dev/null | awk '{print $1}'; }
+# A sweep of the one case in the background; a run long enough to be killed mid-way.
+start_sweep() {
+  rm -f "$LOG"
+  "$BIN" sweep --set "$CASE" --fidelity smoke --out "$R" --cache "$C" --threads-per-job 1 \
+    --max-time 0.8 >"$WORK/$1.out" 2>&1 &
+  sweep_pid=$!
+  started+=("$sweep_pid")
+  wait_for 60 stepping || fail "$1: the run never started stepping"
+  run_pid=$(child_of "$sweep_pid")
+  [ -n "$run_pid" ] || fail "$1: no child run found"
+  started+=("$run_pid")
+}
+
+"$BIN" packing "$CASE" --fidelity smoke --cache "$C" --csv "$WORK/packing.csv" --threads 1 \
+  >"$WORK/packing.out" 2>&1 || fail "packing"
+
+# 1. Disk full (a file-size limit; SIGXFSZ ignored, so writes fail as on a full disk): the write
+#    is refused with rc 2 and a reason, the previous file stays byte for byte, no .part is left,
+#    and the process does not crash in HDF5's exit clean-up (it did: rc 139).
+cat >"$WORK/scene.json" <<'EOF'
+{"dt": 1e-7, "duration": 2e-3, "gravity": [0, 0, 0], "skin": 0.0005,
+ "materials": [{"name": "p", "density": 2650, "young": 5e10, "poisson": 0.12}],
+ "pairs": [{"a": "p", "b": "p", "restitution": 0.5, "friction": 0.7}],
+ "particles": [{"pos": [-0.006, 0, 0], "radius": 0.005, "material": "p", "vel": [1, 0, 0]},
+               {"pos": [0.006, 0, 0], "radius": 0.005, "material": "p", "vel": [-1, 0, 0]}],
+ "record": {"interval": 1e-6, "particles": true, "walls": false}}
+EOF
+"$BIN" scene "$WORK/scene.json" --out "$WORK/scene.h5" >"$WORK/scene1.out" 2>&1 || fail "scene"
+size=$(stat -c %s "$WORK/scene.h5")
+[ "$size" -gt 131072 ] || fail "the scene output ($size bytes) is too small for the 64 kB limit"
+before=$(md5sum <"$WORK/scene.h5")
+set +e
+(trap '' XFSZ; ulimit -f 64; exec "$BIN" scene "$WORK/scene.json" --out "$WORK/scene.h5") >"$WORK/scene2.out" 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "full disk: rc $rc, expected 2"
+grep -q "cannot write.*File too large.*previous file is kept" "$WORK/scene2.out" || fail "full disk: no reason given"
+[ "$(md5sum <"$WORK/scene.h5")" = "$before" ] || fail "full disk: the previous output was replaced"
+[ ! -e "$WORK/scene.h5.part" ] || fail "full disk: a .part was left"
+echo "1. full disk: rc 2, previous file kept: $(tail -n 1 "$WORK/scene2.out")"
+
+# 2. SIGTERM to the sweep (kill PID, timeout, a Slurm time limit): the child run stops too, the
+#    sweep says so and exits 143; no result, no partial file.
+start_sweep term
+kill -TERM "$sweep_pid"
+set +e; wait "$sweep_pid"; rc=$?; set -e
+[ "$rc" -eq 143 ] || fail "SIGTERM: sweep rc $rc, expected 143"
+wait_for 5 bash -c "! kill -0 $run_pid 2>/dev/null" || fail "SIGTERM: the child run $run_pid outlived the sweep"
+grep -q "stopped by SIGTERM; stopped 1 child run(s) ($CASE)" "$WORK/term.out" || fail "SIGTERM: no stop message"
+grep -q "stopped by SIGTERM" "$LOG" || fail "SIGTERM: the run did not say it was stopped"
+[ ! -e "$R/$CASE.h5" ] && [ ! -e "$R/$CASE.h5.part" ] || fail "SIGTERM: a result or part file was left"
+echo "2. SIGTERM: sweep 143, child gone"
+
+# 3. SIGKILL to the sweep (cannot be caught): the child dies with it (PR_SET_PDEATHSIG), so a
+#    resumed sweep is not refused by the run lock.
+start_sweep kill
+kill -KILL "$sweep_pid"
+wait "$sweep_pid" 2>/dev/null || true
+wait_for 10 bash -c "! kill -0 $run_pid 2>/dev/null || grep -q '^State:.*Z' /proc/$run_pid/status" ||
+  fail "SIGKILL: the orphan run $run_pid is still running"
+"$BIN" sweep --set "$CASE" --fidelity smoke --out "$R" --cache "$C" --threads-per-job 1 \
+  --max-time 0.1 >"$WORK/resume.out" 2>&1 || fail "SIGKILL: the resumed sweep failed"
+[ -f "$R/$CASE.h5" ] || fail "SIGKILL: the resumed sweep wrote no result"
+echo "3. SIGKILL: orphan gone, resumed sweep ran"
+
+# 4. A second sweep on the folder while the first runs the case: it refuses (rc 2, running
+#    elsewhere) and leaves the live run's log alone.
+rm -f "$R/$CASE.h5"
+start_sweep first
+head_before=$(head -n 2 "$LOG")
+set +e
+"$BIN" sweep --set "$CASE" --fidelity smoke --out "$R" --cache "$C" --threads-per-job 1 \
+  --max-time 0.8 >"$WORK/second.out" 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "second sweep: rc $rc, expected 2"
+grep -q "running elsewhere" "$WORK/second.out" || fail "second sweep: did not say running elsewhere"
+[ "$(head -n 2 "$LOG")" = "$head_before" ] || fail "second sweep: the live log was rewritten"
+kill -TERM "$sweep_pid"
+wait "$sweep_pid" 2>/dev/null || true
+echo "4. second sweep: refused, live log intact"
+echo "reliability_e2e: OK"
