@@ -32,9 +32,10 @@ test-heavy: build
 	ctest --test-dir $(BUILD) --output-on-failure -L heavy
 
 # The reduced set (10 mm and PSD3 at 35 deg, free and baffle) at the quick fidelity, two cases
-# at a time on one thread each.
+# at a time on one thread each (one at a time on a single core: a sweep never oversubscribes).
+QUICK_JOBS := $(shell [ $(NPROC) -ge 2 ] && echo 2 || echo 1)
 quick: build
-	$(BIN) sweep --set quick --fidelity quick --jobs 2 --threads-per-job 1 --out $(RESULTS)
+	$(BIN) sweep --set quick --fidelity quick --jobs $(QUICK_JOBS) --threads-per-job 1 --out $(RESULTS)
 	$(BIN) fit --source results --results $(RESULTS) --json $(RESULTS)/fit.json
 	$(BIN) report --results $(RESULTS) --out reports/out
 
