@@ -37,7 +37,9 @@ add_test(NAME reliability_e2e COMMAND ${CMAKE_SOURCE_DIR}/scripts/reliability_e2
 set_tests_properties(reliability_e2e PROPERTIES LABELS "unit;e2e" TIMEOUT 300)
 
 # A real single-node Slurm (slurm-wlm + munge, started and stopped by the script) runs a job
-# array through the generated scripts; it prints SKIP when Slurm is not installed or not root.
+# array through the generated scripts; when Slurm is not installed or not root it prints SKIP and
+# exits 77, which CTest reports as "Skipped" (not "Passed").
 add_test(NAME slurm_integration COMMAND ${CMAKE_SOURCE_DIR}/scripts/slurm_integration_test.sh
          $<TARGET_FILE:test_experiments>)
-set_tests_properties(slurm_integration PROPERTIES LABELS "unit;integration" TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(slurm_integration PROPERTIES LABELS "unit;integration" TIMEOUT 300 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
