@@ -185,12 +185,14 @@ std::string packing_path(const Case& c, const Fidelity& f, const std::string& ca
 }
 
 namespace {
-uint64_t packing_checksum(const std::vector<double>& x, const std::vector<double>& radius,
-                          const std::vector<long long>& species, const std::string& key) {
-    uint64_t h = fnv1a(x.data(), x.size() * sizeof(double));
-    h = fnv1a(radius.data(), radius.size() * sizeof(double), h);
-    h = fnv1a(species.data(), species.size() * sizeof(long long), h);
-    return fnv1a(key.data(), key.size(), h);
+// The hash of the three arrays' bytes and the key (a few MB at most for the paper's 84,000
+// spheres, hashed once per load).
+std::string packing_checksum(const std::vector<double>& x, const std::vector<double>& radius,
+                             const std::vector<long long>& species, const std::string& key) {
+    auto bytes = [](const auto& v) {
+        return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
+    };
+    return hash_hex(bytes(x) + bytes(radius) + bytes(species) + key);
 }
 
 std::string pct(double ratio) { return std::to_string(std::lround(100 * ratio)) + " %"; }
@@ -265,7 +267,7 @@ void write_packing_cache(const std::string& path, const Packing& p) {
     file.attr("key", p.key);
     file.attr("height", p.height);
     file.attr("settle_time", p.settle_time);
-    file.attr("checksum", hex16(packing_checksum(x, p.radius, sp, p.key)));
+    file.attr("checksum", packing_checksum(x, p.radius, sp, p.key));
     file.attr("complete", 1.0);
     out.commit();
 }
@@ -299,7 +301,7 @@ std::optional<Packing> read_packing_cache(const std::string& path, const Case& c
         }
         no_checksum = !file.has_attr("checksum");
         if (!no_checksum &&
-            file.attr_string("checksum") != hex16(packing_checksum(x, p.radius, sp, p.key))) {
+            file.attr_string("checksum") != packing_checksum(x, p.radius, sp, p.key)) {
             why = "is corrupt: its data changed after it was written (checksum mismatch)";
             return std::nullopt;
         }
