@@ -72,7 +72,7 @@ const char* kStyle =
     ".trade .worst{font-weight:bold}.refvalues{font-style:italic;color:#444}"
     ".badge{font-size:75%;font-weight:normal;background:#c98f00;color:#fff;"
     "border-radius:3px;padding:0 3px;margin-left:4px}.badge.ref{background:#555}"
-    ".small{font-size:85%;color:#555}"
+    ".small{font-size:85%;color:#555}.scroll{overflow-x:auto;max-width:100%}"
     "img{max-width:100%;border:1px solid #ddd}figure{margin:1em 0}";
 
 void html_summary(const Outcome& res, std::ostringstream& h) {

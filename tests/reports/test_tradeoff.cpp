@@ -166,6 +166,41 @@ TEST(ReportTradeoff, TableShowsSettingsCostAndSignedErrors) {
     EXPECT_NE(r.md.find("| dt0.5 | *not run* |"), std::string::npos);
 }
 
+// A failed rung's error message (one line of ~150 characters from the run) would widen the table
+// past the window: the cell holds "failed [1]" and the message is listed under the table.
+TEST(ReportTradeoff, AFailedRungsMessageIsANoteUnderTheTable) {
+    TradeReport r("trade_failed", false);
+    const path file = r.res / "tradeoff" / kCase / "tradeoff.json";
+    bbtest::write_tradeoff(file, kCase);
+    bb::json::Value v = bb::json::parse_file(file.string());
+    const std::string message =
+        "failed: mono-d10-a35-baffle: energy grew by 0.1 |E_0| (limit 0.05) at t = 0.412 s: the "
+        "time step is too long for the contact stiffness (dt/T_R 0.5); rerun with a shorter dt";
+    auto& rungs = std::get<bb::json::Array>(v["rungs"].v);
+    for (auto& rung : rungs)
+        if (rung.at("name").string() == "dt0.5") rung["status"] = message;
+    bb::json::write_file(file.string(), v);
+    bb::report::Options o;
+    o.results_dir = r.res.string();
+    o.out_dir = (r.root / "out2").string();
+    o.reference_dir = (r.root / "ref").string();
+    o.committed_tradeoff_dir = r.committed.string();
+    o.plots = false;
+    const auto out = bb::report::run(o);
+    const std::string html = slurp(out.index_html), md = slurp(out.report_md);
+    EXPECT_EQ(cells(table_row(html, "dt0.5"))[1], "failed [1]");
+    EXPECT_EQ(cells(table_row(html, "dt0.5", "Energy and Ψ metrics"))[1], "failed [1]");
+    EXPECT_NE(html.find("<ol class=\"small notes\"><li><b>dt0.5</b>: " +
+                        bb::report::html_escape(message) + "</li></ol>"),
+              std::string::npos);
+    // The message is written once, under the first table, not in a cell.
+    EXPECT_EQ(html.find(message.substr(8, 60)), html.rfind(message.substr(8, 60)));
+    EXPECT_NE(md.find("| dt0.5 | *failed [1]* |"), std::string::npos);
+    EXPECT_NE(md.find("[1] dt0.5: " + bb::report::md_escape(message)), std::string::npos);
+    // Short statuses stay in the cell.
+    EXPECT_EQ(cells(table_row(html, "E5GPa"))[1], "done");
+}
+
 TEST(ReportTradeoff, DiffJsonHasTheTradeoffEntry) {
     TradeReport r("trade_json", true);
     const auto& t = r.diff.at("tradeoff");
