@@ -152,6 +152,7 @@ std::vector<Row> table_rows(const std::string& reference_dir,
             row.group = r.source;
             row.case_name = spec.name();
             row.key = spec.stem() + (r.row.empty() ? "" : " " + r.row) + " " + r.quantity;
+            row.quantity = r.quantity + (r.row.empty() ? "" : " " + r.row);
             row.unit = r.unit;
             row.published = r.value;
             const Tolerance tol = find_tolerance(tolerances, r.source, r.quantity);

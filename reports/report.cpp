@@ -14,6 +14,7 @@
 #include "model.hpp"
 #include "reference_tables.hpp"
 #include "report_internal.hpp"
+#include "summary_stats.hpp"
 #include "tradeoff.hpp"
 
 namespace bb::report {
@@ -159,6 +160,7 @@ void judge_rows(const Inputs& in, Outcome& res) {
         res.per_group[r.group].add(r.status);
         if (detail::is_simulation_group(r.group)) res.overall.add(r.status);
     }
+    res.stats = summary_stats(res.rows);
 }
 
 std::string join(const std::set<std::string>& s) {
@@ -250,8 +252,10 @@ json::Value diff_json(const Inputs& in, const Outcome& res) {
                                     {"status", r.status},
                                     {"note", r.note},
                                     {"case", r.case_name}});
-    return json::Object{
-        {"summary", summary}, {"rows", rows}, {"tradeoff", tradeoff_json(in.trade)}};
+    return json::Object{{"summary", summary},
+                        {"summary_stats", summary_stats_json(res.stats)},
+                        {"rows", rows},
+                        {"tradeoff", tradeoff_json(in.trade)}};
 }
 
 }  // namespace

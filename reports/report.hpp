@@ -97,6 +97,7 @@ struct Row {
     std::optional<double> tolerance_value;  // the number in diff.json when there is one
     std::string tolerance_reason;  // why the band is what it is (the paper's words/rounding)
     std::string group;             // summary group: "Table 3".."Table 8", "Claims" or kModelGroup
+    std::string quantity;          // Tables 3-8: the cell's quantity and row ("F_peak R1")
 };
 
 struct Counts {
@@ -132,9 +133,28 @@ std::optional<double> case_metric(const std::string& metric, const std::string& 
 
 // ---- running the whole report ----------------------------------------------------------------
 
+// Per table and quantity of Tables 3-8 (summary_stats.hpp): cells within tolerance and the
+// signed relative error (ours − published) / |published| of the compared cells.
+struct ErrorStats {
+    std::string group;     // "Table 3" .. "Table 8"
+    std::string quantity;  // the cell's quantity and row: "u_f_max", "F_peak R1"
+    std::string unit;
+    std::string band;  // the tolerance as the rows show it ("±6 % rel or ±0.005 abs")
+    int cells = 0;     // rows of this table and quantity
+    int compared = 0;  // rows judged pass or fail (ours and published finite)
+    int within = 0;    // rows judged pass
+    // Over the compared rows; absent when none was compared.
+    std::optional<double> median, q1, q3, min, max;
+    std::optional<double> iqr() const {
+        if (!q1 || !q3) return std::nullopt;
+        return *q3 - *q1;
+    }
+};
+
 struct Outcome {
     std::map<std::string, Counts> per_group;
-    Counts overall;  // the simulation groups (Tables 3-8, Claims); never kModelGroup
+    std::vector<ErrorStats> stats;  // per table and quantity (summary_stats.hpp)
+    Counts overall;                 // the simulation groups (Tables 3-8, Claims); never kModelGroup
     std::vector<Row> rows;
     std::vector<std::string> summary_lines;  // the lines at the top of the report
     bool plots_available = false;

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "report_internal.hpp"
+#include "summary_stats.hpp"
 
 namespace bb::report::detail {
 
@@ -16,6 +17,12 @@ std::string anchor(const std::string& s) {
     for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? char(std::tolower(c)) : '-';
     return o;
 }
+
+// What the per-table statistics are, in one sentence.
+const char* kStatsIntro =
+    "Signed relative error (ours − published) / |published| of the cells compared (both values "
+    "present); median and interquartile range (25th to 75th percentile, linear interpolation "
+    "between order statistics) per table and quantity.";
 
 std::string header_note(const Options& opt, const Inputs& in) {
     return "Generated from files only (results: " + opt.results_dir +
@@ -40,6 +47,16 @@ void md_fit(const FitSummary& fit, std::ostringstream& md) {
         md << "\nAssumptions:\n\n";
         for (const auto& [k, a] : fit.assumptions) md << "- " << k << ": " << md_cell(a) << "\n";
     }
+}
+
+void md_stats(const Outcome& res, std::ostringstream& md) {
+    md << "\n### Per table: cells within tolerance and the signed relative error\n\n"
+       << kStatsIntro << "\n\n| table | quantity | within tolerance | median error | IQR |\n"
+       << "|---|---|---|---|---|\n";
+    for (const auto& s : res.stats)
+        md << "| " << s.group << " | " << md_cell(s.quantity) << " | " << md_cell(within_text(s))
+           << " | " << percent(s.median) << " | "
+           << (s.median ? percent(s.q1) + " … " + percent(s.q3) : std::string("—")) << " |\n";
 }
 
 void md_groups(const Outcome& res, std::ostringstream& md) {
@@ -180,6 +197,7 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
     for (const auto& [s, what] : status_legend()) md << "- `" << s << "`: " << what << "\n";
     md << "\n## Summary\n\n";
     for (const auto& l : res.summary_lines) md << "- " << l << "\n";
+    md_stats(res, md);
     md << "\n## Speed against accuracy\n\n"
        << tradeoff_markdown(in.trade, plots.trade_figures, plots.message);
     md_fit(in.fit, md);

@@ -114,8 +114,10 @@ TEST(Report, SummaryCountsAndRunConditions) {
     EXPECT_EQ(by_status["not run"], 393);
     EXPECT_EQ(by_status["not judged"], 1);
     EXPECT_EQ(f.diff.at("rows").array().size(), 415u);
-    // The top-level layout of diff.json is exactly summary + rows + tradeoff (none here).
-    EXPECT_EQ(f.diff.object().size(), 3u);
+    // The top-level layout of diff.json (reports/README.md), and nothing else.
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : f.diff.object()) keys.push_back(k);
+    EXPECT_EQ(keys, (std::vector<std::string>{"rows", "summary", "summary_stats", "tradeoff"}));
     EXPECT_EQ(f.diff.at("tradeoff").at("source").string(), "none");
 
     std::string all;
