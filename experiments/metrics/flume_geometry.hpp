@@ -21,7 +21,6 @@ inline constexpr double kEndX = paper::kFlumeLength;
 inline constexpr double kPaperWidth = paper::kFlumeWidth;    // W_F
 inline constexpr double kPaperMass = paper::kReleaseMass;    // kg for W_F
 inline constexpr double kDensity = paper::kParticleDensity;  // ρ_s
-inline constexpr double kStaticSpeed = 0.1;  // m/s: a baffle-contact particle slower is "static"
 
 // A slab of the flume, x in [lo, hi), over the whole depth and width.
 struct Slab {

@@ -94,6 +94,10 @@ double EvaluatingCase::metric(const std::string& name) const {
     return v;
 }
 
+std::optional<double> EvaluatingCase::stored_value(const Metric& m) const {
+    return stored(m, stored_);
+}
+
 std::optional<double> stored(const Metric& m, const std::map<std::string, double>& values) {
     if (const auto it = values.find(m.name); it != values.end()) return it->second;
     for (const auto& a : m.aliases)
@@ -134,7 +138,12 @@ std::optional<double> value(const std::string& metric, const std::string& case_n
     const std::string stem = stem_of(case_name);
     double v = kNaN;
     if (m->pair()) {
-        v = m->of_pair(LookupPair(lookup(stem + "-baffle"), lookup(stem + "-free")));
+        // A value stored under the pair metric's name in the named case is taken as it is.
+        const CaseView* named = lookup(case_name == stem ? stem + "-baffle" : case_name);
+        if (const auto kept = named ? named->stored_value(*m) : std::nullopt)
+            v = *kept;
+        else
+            v = m->of_pair(LookupPair(lookup(stem + "-baffle"), lookup(stem + "-free")));
     } else {
         // A stem without variant names the baffle case first, then the free one.
         std::vector<std::string> homes = {m->home == Home::baffle ? stem + "-baffle"

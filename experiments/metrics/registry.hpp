@@ -93,6 +93,11 @@ class CaseView {
     virtual double attr(const std::string& name) const = 0;
     // Another case metric of this case (NaN when it cannot be computed).
     virtual double metric(const std::string& name) const = 0;
+    // A value stored for `m` as it is (a hand-made file or case may store a pair metric too).
+    virtual std::optional<double> stored_value(const Metric& m) const {
+        (void)m;
+        return std::nullopt;
+    }
     // Helpers on series (an absent series reads as empty).
     const std::vector<double>& s(const std::string& name) const;
 };
@@ -112,6 +117,7 @@ class PairView {
 class EvaluatingCase : public CaseView {
   public:
     double metric(const std::string& name) const final;
+    std::optional<double> stored_value(const Metric& m) const final;
 
   protected:
     explicit EvaluatingCase(std::map<std::string, double> stored) : stored_(std::move(stored)) {}

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "flume_geometry.hpp"
+#include "interval_means.hpp"
 #include "paper.hpp"
 #include "registry.hpp"
 #include "smoothing.hpp"
@@ -24,9 +25,11 @@ std::vector<Probe> flow_probes() {
         {"m1/mass", "kg", m1, "mass in M1, per the paper's 0.3 m width", Scope::all},
         {"m1/h_f", "m", m1,
          "flow depth h_f = (2/N_p) sum z_i (\"Free-flow properties\"); NaN where M1 holds fewer "
-         "than 10 spheres per 0.1 m period (saltating front particles alone)",
+         "spheres than the choice m1_min (10 per 0.1 m period: saltating front particles alone)",
          Scope::all},
         {"m1/u_f", "m/s", m1, "flow velocity u_f = mean of the spheres' x velocities; NaN as h_f",
+         Scope::all},
+        {"m1/u_mass", "m/s", m1, "mass-weighted mean x velocity sum m_i u_i / sum m_i; NaN as h_f",
          Scope::all},
         {"m1/phi_f", "-", m1,
          "volume fraction phi_f = sum m_i / (rho_s h_f W Delta_l), W the simulated width; NaN as "
@@ -52,28 +55,58 @@ std::vector<Probe> flow_probes() {
 
 std::vector<Probe> row_probes() {
     std::vector<Probe> out;
+    const std::string mean_doc =
+        "interval mean over (t - D, t], D the choice force_interval (1 ms by default): the impulse "
+        "of every step's force on the row (held over the step, split at bin edges) over D, per "
+        "the paper's 0.3 m width";
+    out.push_back({"mean/t", "s", "-",
+                   "end of each comparison interval D (force_interval): the time of the mean/ "
+                   "series",
+                   Scope::baffle});
+    out.push_back(
+        {"fine/t", "s", "-", "end of each 0.1 ms fine interval: the time of fine/", Scope::baffle});
     for (const std::string R : {"R1", "R2"}) {
         const std::string row = "the " + R + " baffles (x component, normal to their faces)";
         out.push_back({"force/" + R + "_total", "N", row,
-                       "total force on the row at the sample instant, per the paper's 0.3 m width",
+                       "total force on the row at the sample instant (instantaneous, for raw "
+                       "plots), per the paper's 0.3 m width",
                        Scope::baffle});
         out.push_back({"force/" + R + "_static", "N", row,
-                       "share of the total from contacts of spheres slower than 0.1 m/s (the "
-                       "dead zone, \"Impact force of monodisperse granular flows\", Fig. 6)",
+                       "instantaneous share of the total from contacts of spheres slower than the "
+                       "choice static_speed (0.1 m/s: the dead zone, Fig. 6)",
                        Scope::baffle});
         out.push_back({"force/" + R + "_dynamic", "N", row,
-                       "share from contacts of spheres at or above 0.1 m/s (moving particles)",
+                       "instantaneous share from spheres at or above static_speed (moving)",
                        Scope::baffle});
         out.push_back(
-            {"force/" + R + "_d8", "N", row, "share from the 8 mm spheres (Fig. 8)", Scope::bi});
-        out.push_back(
-            {"force/" + R + "_d16", "N", row, "share from the 16 mm spheres (Fig. 8)", Scope::bi});
+            {"force/" + R + "_d8", "N", row, "instantaneous share of the 8 mm spheres", Scope::bi});
+        out.push_back({"force/" + R + "_d16", "N", row, "instantaneous share of the 16 mm spheres",
+                       Scope::bi});
         out.push_back({"force/" + R + "_smoothed", "N", row,
-                       "force/" + R + "_total after the 5-point FFT smooth (Fig. 4 caption)",
+                       "force/" + R + "_total after the 5-point FFT smooth (for plots)",
                        Scope::baffle});
-        out.push_back({"runup/" + R, "m", "x in [x_face - 3 delta, x_face) upstream of " + R,
-                       "run-up height: 99th percentile of the sphere tops z + r, 0 while the slab "
-                       "holds fewer than 10 spheres per period",
+        out.push_back(
+            {"mean/" + R + "_total", "N", row, "total force, " + mean_doc, Scope::baffle});
+        out.push_back({"mean/" + R + "_static", "N", row,
+                       "static part (spheres slower than static_speed), " + mean_doc,
+                       Scope::baffle});
+        out.push_back(
+            {"mean/" + R + "_dynamic", "N", row, "dynamic part, " + mean_doc, Scope::baffle});
+        out.push_back(
+            {"mean/" + R + "_d8", "N", row, "8 mm spheres' part, " + mean_doc, Scope::bi});
+        out.push_back(
+            {"mean/" + R + "_d16", "N", row, "16 mm spheres' part, " + mean_doc, Scope::bi});
+        out.push_back({"mean/" + R + "_smoothed", "N", row,
+                       "mean/" + R + "_total after the 5-point FFT smooth (Fig. 4 caption)",
+                       Scope::baffle});
+        out.push_back({"fine/" + R + "_total", "N", row,
+                       "total force, interval mean over 0.1 ms (re-binned to any whole multiple "
+                       "without re-running)",
+                       Scope::baffle});
+        out.push_back({"runup/" + R, "m", "x in [x_face - s delta, x_face) upstream of " + R,
+                       "run-up height: the choice runup_percentile (99th) of the sphere tops "
+                       "z + r in a slab of runup_slab (s = 3) delta, 0 while the slab holds fewer "
+                       "than runup_min_per_period (10) spheres per period",
                        Scope::baffle});
     }
     return out;
@@ -193,53 +226,180 @@ std::vector<Metric> m1_metrics() {
     return out;
 }
 
+// ---- M1 reductions other than the maxima (the choice of issue 12: all from one run) --------
+
+// Periods of the simulated width (0.1 m each).
+double periods_of(const CaseView& v) { return std::round(v.attr("periodic_width") / 0.1); }
+
+// The maximum of an M1 series over the samples where M1 holds at least `per_period` spheres per
+// period (on top of the probe's own minimum, choice m1_min).
+template <int PerPeriod>
+double max_with(const CaseView& v, const char* series) {
+    const auto& x = v.s(series);
+    const auto& n = v.s("m1/n_particles");
+    const double need = PerPeriod * periods_of(v);
+    double best = kNaN;
+    for (size_t i = 0; i < x.size() && i < n.size(); ++i)
+        if (n[i] >= need && std::isfinite(x[i]) && !(x[i] <= best)) best = x[i];
+    return best;
+}
+
+// The mass-weighted mean over the passage: sum M_t x_t / sum M_t over the samples with a value.
+double passage_mean(const CaseView& v, const char* series) {
+    const auto& x = v.s(series);
+    const auto& m = v.s("m1/mass");
+    double sx = 0, sm = 0;
+    for (size_t i = 0; i < x.size() && i < m.size(); ++i)
+        if (std::isfinite(x[i])) sx += m[i] * x[i], sm += m[i];
+    return sm > 0 ? sx / sm : kNaN;
+}
+
+template <int PerPeriod>
+void add_min_count(std::vector<Def>& d, const char* u, const char* h, const char* n) {
+    d.emplace_back(u, "m/s", "maximum",
+                   "largest M1 u_f over the samples with at least the stated spheres per period "
+                   "(a stricter minimum content than the probe's)")
+        .home(Home::free)
+        .reads({"series:m1/u_f", "series:m1/n_particles", "attr:periodic_width"})
+        .of([](const CaseView& v) { return max_with<PerPeriod>(v, "m1/u_f"); });
+    d.emplace_back(h, "m", "maximum", "largest M1 h_f with that minimum content")
+        .home(Home::free)
+        .reads({"series:m1/h_f", "series:m1/n_particles", "attr:periodic_width"})
+        .of([](const CaseView& v) { return max_with<PerPeriod>(v, "m1/h_f"); });
+    d.emplace_back(n, "-", "ratio", "N_Fr from those two maxima")
+        .home(Home::free)
+        .reads({u, h})
+        .of([](const CaseView& v) {
+            return froude(max_with<PerPeriod>(v, "m1/u_f"), max_with<PerPeriod>(v, "m1/h_f"), v);
+        });
+}
+
+std::vector<Metric> m1_variant_metrics() {
+    std::vector<Def> d;
+    add_min_count<50>(d, "u_f_max_n50", "h_f_max_n50", "N_Fr_n50");
+    add_min_count<100>(d, "u_f_max_n100", "h_f_max_n100", "N_Fr_n100");
+    d.emplace_back("u_f_at_h_f_max", "m/s", "value at", "M1 u_f at the time of the largest h_f")
+        .home(Home::free)
+        .reads({"series:m1/u_f", "series:m1/h_f"})
+        .of([](const CaseView& v) { return at(v.s("m1/u_f"), argmax(v.s("m1/h_f"))); });
+    d.emplace_back("N_Fr_at_h_f_max", "-", "ratio", "N_Fr from u_f_at_h_f_max and h_f_max")
+        .home(Home::free)
+        .reads({"u_f_at_h_f_max", "h_f_max"})
+        .of([](const CaseView& v) {
+            return froude(v.metric("u_f_at_h_f_max"), v.metric("h_f_max"), v);
+        });
+    d.emplace_back("u_f_passage_mean", "m/s", "mass-weighted mean",
+                   "mass-weighted mean of M1's mass-weighted velocity over the passage: "
+                   "sum_t M_t u_t / sum_t M_t")
+        .home(Home::free)
+        .reads({"series:m1/u_mass", "series:m1/mass"})
+        .of([](const CaseView& v) { return passage_mean(v, "m1/u_mass"); });
+    d.emplace_back("h_f_passage_mean", "m", "mass-weighted mean",
+                   "mass-weighted mean of M1's h_f over the passage")
+        .home(Home::free)
+        .reads({"series:m1/h_f", "series:m1/mass"})
+        .of([](const CaseView& v) { return passage_mean(v, "m1/h_f"); });
+    d.emplace_back("N_Fr_passage_mean", "-", "ratio", "N_Fr from the two passage means")
+        .home(Home::free)
+        .reads({"u_f_passage_mean", "h_f_passage_mean"})
+        .of([](const CaseView& v) {
+            return froude(v.metric("u_f_passage_mean"), v.metric("h_f_passage_mean"), v);
+        });
+    std::vector<Metric> out;
+    for (auto& x : d) out.push_back(std::move(x.m));
+    return out;
+}
+
 // ---- row forces and run-up -------------------------------------------------------------------
+// Tables 6 and 8, the static/dynamic and species splits use the interval-mean row force at the
+// comparison interval (mean/: choice force_interval); the instantaneous samples (force/) are kept
+// for raw plots and for comparison with the earlier definition.
 
 template <int Row>
-std::string rs(const char* what) {
-    return std::string("force/R") + char('0' + Row) + what;
+std::string rs(const char* group, const char* what) {
+    return std::string(group) + "/R" + char('0' + Row) + what;
 }
 
 template <int Row>
 double smoothed_peak(const CaseView& v) {
-    return max_finite(v.s(rs<Row>("_smoothed")));
+    return max_finite(v.s(rs<Row>("mean", "_smoothed")));
+}
+template <int Row>
+double instant_smoothed_peak(const CaseView& v) {
+    return max_finite(v.s(rs<Row>("force", "_smoothed")));
 }
 template <int Row>
 double raw_peak(const CaseView& v) {
-    return max_finite(v.s(rs<Row>("_total")));
+    return max_finite(v.s(rs<Row>("force", "_total")));
 }
 template <int Row>
 double runup_max(const CaseView& v) {
     return max_finite(v.s(std::string("runup/R") + char('0' + Row)));
 }
+// Σ mean × D: the row's impulse up to the last completed interval.
+double impulse_of(const CaseView& v, const std::string& mean_series) {
+    const auto& t = v.s("mean/t");
+    const auto& f = v.s(mean_series);
+    if (t.empty() || f.size() != t.size()) return kNaN;
+    double s = 0;
+    for (double x : f) s += x;
+    return s * t.front();
+}
 template <int Row>
 double impulse(const CaseView& v) {
-    return trapezoid(v.s("t"), v.s(rs<Row>("_total")));
+    return impulse_of(v, rs<Row>("mean", "_total"));
 }
-// A part of the raw row force over the total at the sample of the smoothed peak.
+// A part of the interval-mean row force over its total in the interval of the smoothed peak.
 template <int Row>
 double share_at_peak(const CaseView& v, const char* part) {
-    const long k = argmax(v.s(rs<Row>("_smoothed")));
-    const double tot = at(v.s(rs<Row>("_total")), k);
-    return tot > 0 ? at(v.s(rs<Row>(part)), k) / tot : kNaN;
+    const long k = argmax(v.s(rs<Row>("mean", "_smoothed")));
+    const double tot = at(v.s(rs<Row>("mean", "_total")), k);
+    return tot > 0 ? at(v.s(rs<Row>("mean", part)), k) / tot : kNaN;
+}
+// The 5-point smoothed peak of the fine 0.1 ms means re-binned to `Tenths` tenths of a ms.
+template <int Row, int Tenths>
+double peak_at(const CaseView& v) {
+    const auto coarse = rebin(v.s(rs<Row>("fine", "_total")), Tenths);
+    return coarse.size() < 4 ? kNaN : max_finite(exp::fft_smooth(coarse, paper::kSmoothPoints));
+}
+
+template <int Row, int Tenths>
+void add_interval_peak(std::vector<Def>& d, const char* interval) {
+    const std::string name = std::string(Row == 1 ? "F_R1" : "F_R2") + "_peak_" + interval;
+    d.emplace_back(name.c_str(), "N", "maximum",
+                   "peak of the 5-point FFT smoothed row force, interval means over the stated "
+                   "interval re-binned from the 0.1 ms fine series (the peak's sampling "
+                   "sensitivity)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:" + rs<Row>("fine", "_total")})
+        .of(peak_at<Row, Tenths>);
 }
 
 template <int Row>
 void add_row(std::vector<Def>& d) {
     const bool r1 = Row == 1;
     d.emplace_back(r1 ? "F_R1_peak" : "F_R2_peak", "N", "maximum",
-                   "peak of the 5-point FFT smoothed row force (Table 6, Table 8, Fig. 5)")
+                   "peak of the 5-point FFT smoothed interval-mean row force at the comparison "
+                   "interval (choice force_interval; Table 6, Table 8, Fig. 5)")
         .scope(Scope::baffle)
         .home(Home::baffle)
-        .reads({"series:" + rs<Row>("_smoothed")})
+        .reads({"series:" + rs<Row>("mean", "_smoothed")})
         .cell("Table 6", "F_peak", r1 ? "R1" : "R2")
         .cell("Table 8", "F_peak", r1 ? "R1" : "R2")
         .of(smoothed_peak<Row>);
-    d.emplace_back(r1 ? "F_R1_peak_raw" : "F_R2_peak_raw", "N", "maximum",
-                   "peak of the raw sampled row force (no smoothing)")
+    d.emplace_back(r1 ? "F_R1_peak_instant" : "F_R2_peak_instant", "N", "maximum",
+                   "peak of the 5-point FFT smoothed instantaneous samples (the definition "
+                   "before interval means; for comparison)")
         .scope(Scope::baffle)
         .home(Home::baffle)
-        .reads({"series:" + rs<Row>("_total")})
+        .reads({"series:" + rs<Row>("force", "_smoothed")})
+        .of(instant_smoothed_peak<Row>);
+    d.emplace_back(r1 ? "F_R1_peak_raw" : "F_R2_peak_raw", "N", "maximum",
+                   "peak of the raw instantaneous samples (no smoothing, no interval mean)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:" + rs<Row>("force", "_total")})
         .of(raw_peak<Row>);
     d.emplace_back(r1 ? "runup_R1_max" : "runup_R2_max", "m", "maximum",
                    "peak run-up height at the row (Table 7, Table 8)")
@@ -250,23 +410,30 @@ void add_row(std::vector<Def>& d) {
         .of(runup_max<Row>);
     if (r1) d.back().cell("Table 8", "h_r_peak", "R1");  // Table 8 prints one run-up, read as R1
     d.emplace_back(r1 ? "impulse_R1" : "impulse_R2", "N s", "impulse",
-                   "time integral of the raw row force (trapezoidal rule; Fig. 4, Fig. 7 insets)")
+                   "time integral of the row force: the sum of its interval means times the "
+                   "interval (Fig. 4, Fig. 7 insets)")
         .scope(Scope::baffle)
         .home(Home::baffle)
-        .reads({"series:" + rs<Row>("_total"), "series:t"})
+        .reads({"series:" + rs<Row>("mean", "_total"), "series:mean/t"})
         .alias({r1 ? "ts_impulse_R1" : "ts_impulse_R2"})
         .of(impulse<Row>);
     d.emplace_back(r1 ? "share_d16_R1_at_peak" : "share_d16_R2_at_peak", "-", "value at",
-                   "16 mm spheres' share of the raw row force at the smoothed peak (Fig. 8)")
+                   "16 mm spheres' share of the interval-mean row force in the interval of the "
+                   "smoothed peak (Fig. 8)")
         .scope(Scope::bi)
         .home(Home::baffle)
-        .reads({"series:" + rs<Row>("_d16"), "series:" + rs<Row>("_total"),
-                "series:" + rs<Row>("_smoothed")})
+        .reads({"series:" + rs<Row>("mean", "_d16"), "series:" + rs<Row>("mean", "_total"),
+                "series:" + rs<Row>("mean", "_smoothed")})
         .alias(r1 ? std::vector<std::string>{"force_species16_share_R1_at_peak",
                                              "ts_share_d16_R1_at_peak"}
                   : std::vector<std::string>{"force_species16_share_R2_at_peak",
                                              "ts_share_d16_R2_at_peak"})
         .of([](const CaseView& v) { return share_at_peak<Row>(v, "_d16"); });
+    add_interval_peak<Row, 5>(d, "0.5ms");
+    add_interval_peak<Row, 10>(d, "1ms");
+    add_interval_peak<Row, 20>(d, "2ms");
+    add_interval_peak<Row, 50>(d, "5ms");
+    add_interval_peak<Row, 100>(d, "10ms");
 }
 
 double psi_window(const CaseView& v, const char* in, const char* out, bool mean);
@@ -275,16 +442,18 @@ std::vector<Metric> force_metrics() {
     std::vector<Def> d;
     add_row<1>(d);
     add_row<2>(d);
-    d.emplace_back("t_F_R1_peak", "s", "time of", "time of the smoothed R1 peak")
+    d.emplace_back("t_F_R1_peak", "s", "time of",
+                   "end of the interval of the smoothed interval-mean R1 peak")
         .scope(Scope::baffle)
         .home(Home::baffle)
-        .reads({"series:force/R1_smoothed", "series:t"})
-        .of([](const CaseView& v) { return at(v.s("t"), argmax(v.s("force/R1_smoothed"))); });
+        .reads({"series:mean/R1_smoothed", "series:mean/t"})
+        .of([](const CaseView& v) { return at(v.s("mean/t"), argmax(v.s("mean/R1_smoothed"))); });
     d.emplace_back("static_share_R1_at_peak", "-", "value at",
-                   "F_n^s / F_n on R1 at the sample of the smoothed peak (Fig. 6)")
+                   "F_n^s / F_n on R1 (interval means) in the interval of the smoothed peak "
+                   "(Fig. 6)")
         .scope(Scope::baffle)
         .home(Home::baffle)
-        .reads({"series:force/R1_static", "series:force/R1_total", "series:force/R1_smoothed"})
+        .reads({"series:mean/R1_static", "series:mean/R1_total", "series:mean/R1_smoothed"})
         .of([](const CaseView& v) { return share_at_peak<1>(v, "_static"); });
     d.emplace_back("dynamic_share_R1_at_peak", "-", "ratio", "1 - static_share_R1_at_peak")
         .scope(Scope::baffle)
@@ -298,12 +467,12 @@ std::vector<Metric> force_metrics() {
         .alias({"force_species8_share_R1_at_peak"})
         .of([](const CaseView& v) { return 1.0 - v.metric("share_d16_R1_at_peak"); });
     d.emplace_back("impulse_R1_dynamic", "N s", "impulse",
-                   "time integral of the dynamic part of the raw R1 force")
+                   "time integral of the dynamic part of the R1 force (interval means)")
         .scope(Scope::baffle)
         .home(Home::baffle)
-        .reads({"series:force/R1_dynamic", "series:t"})
+        .reads({"series:mean/R1_dynamic", "series:mean/t"})
         .alias({"ts_impulse_R1_dynamic"})
-        .of([](const CaseView& v) { return trapezoid(v.s("t"), v.s("force/R1_dynamic")); });
+        .of([](const CaseView& v) { return impulse_of(v, "mean/R1_dynamic"); });
     d.emplace_back("dynamic_share_R1_impulse", "-", "ratio",
                    "impulse_R1_dynamic / impulse_R1 (Fig. 6: \"the dynamic force is dominant\")")
         .scope(Scope::baffle)
@@ -323,7 +492,8 @@ std::vector<Metric> force_metrics() {
         .home(Home::baffle)
         .reads({"R2_over_R1_force"})
         .of([](const CaseView& v) { return 1.0 - v.metric("R2_over_R1_force"); });
-    d.emplace_back("raw_over_smoothed_R1", "-", "ratio", "F_R1_peak_raw / F_R1_peak")
+    d.emplace_back("raw_over_smoothed_R1", "-", "ratio",
+                   "F_R1_peak_raw / F_R1_peak (instantaneous raw peak over the Table 6 peak)")
         .scope(Scope::baffle)
         .home(Home::baffle)
         .reads({"F_R1_peak_raw", "F_R1_peak"})
@@ -364,12 +534,12 @@ std::vector<Metric> jet_metrics() {
         .reads({"series:runup/R1", "series:t"})
         .alias({"runup_peak_time"})
         .of([](const CaseView& v) { return at(v.s("t"), argmax(v.s("runup/R1"))); });
-    d.emplace_back("t_runup_start", "s", "first crossing",
-                   "first time the R1 run-up exceeds 2 delta (Fig. 9 a1)")
+    d.emplace_back("t_runup_above_2delta", "s", "first crossing",
+                   "first time the R1 run-up exceeds 2 delta (for information; the run-up start "
+                   "of Fig. 9 is the pair metric t_runup_start)")
         .scope(Scope::baffle)
         .home(Home::baffle)
         .reads({"series:runup/R1", "series:t"})
-        .alias({"runup_start_time"})
         .of([](const CaseView& v) {
             return at(v.s("t"), first_above(v.s("runup/R1"), 2 * v.spec().mean_diameter()));
         });
@@ -497,6 +667,18 @@ std::vector<Metric> pair_metrics() {
         .of([](const PairView& p) {
             return positive(p.f("h_f_fro")) ? p.b("runup_R1_max") / p.f("h_f_fro") : kNaN;
         });
+    d.emplace_back("t_runup_start", "s", "pair first crossing",
+                   "the beginning of the run-up (Fig. 9 a1, t = 0.86 s at 10 mm 35 deg): the "
+                   "first time the baffle case's R1 run-up exceeds the free twin's h_f_max, the "
+                   "free-flow depth at M1 (claims.csv fig9_runup_start_time)")
+        .reads({"series:runup/R1 (baffle)", "series:t (baffle)", "h_f_max (free)"})
+        .alias({"runup_start_time"})
+        .of([](const PairView& p) {
+            const double h = p.f("h_f_max");
+            if (!p.baffle() || !positive(h)) return kNaN;
+            const CaseView& b = *p.baffle();
+            return at(b.s("t"), first_above(b.s("runup/R1"), h));
+        });
     d.emplace_back("psi_m", "-", "pair ratio",
                    "Psi_m (Eq. 8): the time-mean slit momentum flux of the baffle case over the "
                    "free twin's rho_f u_f^2 h_f (u_f_max, h_f_max, rho_f = phi_f_max rho_s)")
@@ -563,8 +745,8 @@ const std::vector<Probe>& probes() {
 const std::vector<Metric>& all() {
     static const std::vector<Metric> list = [] {
         std::vector<Metric> v;
-        for (auto* part : {m1_metrics, force_metrics, jet_metrics, energy_metrics, pair_metrics,
-                           energy_pair_metrics}) {
+        for (auto* part : {m1_metrics, m1_variant_metrics, force_metrics, jet_metrics,
+                           energy_metrics, pair_metrics, energy_pair_metrics}) {
             auto more = part();
             v.insert(v.end(), more.begin(), more.end());
         }
@@ -576,9 +758,10 @@ const std::vector<Metric>& all() {
 Series derived_series(const exp::Case& c, const Series& raw) {
     Series out;
     if (!c.baffles()) return out;
-    for (const std::string R : {"R1", "R2"})
-        if (const auto it = raw.find("force/" + R + "_total"); it != raw.end())
-            out["force/" + R + "_smoothed"] = exp::fft_smooth(it->second, paper::kSmoothPoints);
+    for (const std::string g : {"force", "mean"})
+        for (const std::string R : {"R1", "R2"})
+            if (const auto it = raw.find(g + "/" + R + "_total"); it != raw.end())
+                out[g + "/" + R + "_smoothed"] = exp::fft_smooth(it->second, paper::kSmoothPoints);
     return out;
 }
 

@@ -2,6 +2,7 @@
 // Fidelity profiles (experiments/fidelity.json) plus the user's overrides for one run.
 #include <string>
 
+#include "choices.hpp"
 #include "io/json.hpp"
 
 namespace bb::exp {
@@ -25,6 +26,8 @@ struct Fidelity {
     double skin_override = 0;   // the run's skin only: the packing keeps the profile's
     bool force_dt = false;
     bool early_stop = true;  // the stated end criterion (off: run to max_time)
+    // The scene's choices (not a fidelity knob: kept here so that every result's key has them).
+    Choices choices;
 
     double young_factor() const;    // effective multiplier on Table 1's moduli
     double particle_young() const;  // Table 1's particle modulus times young_factor() (Pa)

@@ -20,6 +20,11 @@ using engine::Vec3;
 
 engine::MaterialTable table1_materials(double yf, double floor, int& particle, int& flume_m,
                                        int& barrier) {
+    return table1_materials(yf, floor, particle, flume_m, barrier, true, true);
+}
+
+engine::MaterialTable table1_materials(double yf, double floor, int& particle, int& flume_m,
+                                       int& barrier, bool rolling, bool sphere_friction) {
     auto E = [&](double e) { return yf < 1 ? std::max(e * yf, floor) : e * yf; };
     engine::MaterialTable mt;
     using namespace paper;
@@ -28,16 +33,19 @@ engine::MaterialTable table1_materials(double yf, double floor, int& particle, i
     barrier = mt.add({"barrier", kBarrierDensity, E(kBarrierYoung), kWallPoisson});
     // Table 1: e_c = 0.5 for every pair (the paper gives one value); μ_s 0.7 and μ_r 0.06
     // between particles; flume/barrier friction 0.364 and rolling friction 0.01.
-    mt.set_pair(particle, particle, {kRestitution, kParticleFriction, kParticleRolling});
-    mt.set_pair(particle, flume_m, {kRestitution, kWallFriction, kWallRolling});
-    mt.set_pair(particle, barrier, {kRestitution, kWallFriction, kWallRolling});
+    const double mu_pp = sphere_friction ? kParticleFriction : 0.0;
+    const double mr_pp = rolling && sphere_friction ? kParticleRolling : 0.0;
+    const double mr_w = rolling ? kWallRolling : 0.0;
+    mt.set_pair(particle, particle, {kRestitution, mu_pp, mr_pp});
+    mt.set_pair(particle, flume_m, {kRestitution, kWallFriction, mr_w});
+    mt.set_pair(particle, barrier, {kRestitution, kWallFriction, mr_w});
     return mt;
 }
 
-std::vector<double> baffle_centres(int row, int periods) {
+std::vector<double> baffle_centres(int row, int periods, bool aligned) {
     std::vector<double> y;
     const double w = flume::kPeriod * periods;
-    const double first = -0.5 * w + 0.025 + (row == 2 ? 0.5 * flume::kPeriod : 0.0);
+    const double first = -0.5 * w + 0.025 + (row == 2 && !aligned ? 0.5 * flume::kPeriod : 0.0);
     for (int k = 0; k < periods; ++k) y.push_back(first + k * flume::kPeriod);
     return y;
 }
@@ -48,7 +56,9 @@ constexpr int kPrepVersion = 3;
 
 Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose) {
     int mp, mf, mb;
-    engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
+    // The packing choice "frictionless" settles without sphere-sphere friction: a denser block.
+    engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb, true,
+                                                f.choices.packing != "frictionless");
     engine::SimulationConfig cfg;
     cfg.dt = f.nominal_time_step();
     cfg.gravity = {0, 0, -paper::kGravity};
@@ -148,6 +158,7 @@ std::string packing_key(const Case& c, const Fidelity& f) {
                   kPrepVersion, mix.c_str(), f.periods, f.mass_scale, f.young_factor(),
                   f.nominal_time_step(), f.skin_diameters, f.settle_max_time, f.seed);
     std::string key = buf;
+    if (f.choices.packing != "table1") key += " packing=" + f.choices.packing;
     // The packing touches particles and the flume's walls: the floor matters only where it lifts
     // one of their moduli.
     int mp, mf, mb;

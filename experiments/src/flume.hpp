@@ -16,10 +16,17 @@ namespace bb::exp {
 // the particles and its contacts overlap far beyond Hertz's range.
 engine::MaterialTable table1_materials(double young_factor, double floor, int& particle,
                                        int& flume_m, int& barrier);
+// The same with a choice of friction: `rolling` false sets every rolling coefficient to 0 (the
+// rolling choice "none"); `sphere_friction` false sets the sphere-sphere sliding and rolling
+// friction to 0 (the "frictionless" packing preparation).
+engine::MaterialTable table1_materials(double young_factor, double floor, int& particle,
+                                       int& flume_m, int& barrier, bool rolling,
+                                       bool sphere_friction);
 
 // Baffle y-centres for a width of `periods` periods: R1 at -W/2 + 0.025 + k·0.1, R2 staggered by
-// half a period (Ng et al. 2014 layout; the paper does not print the lateral offset — our choice).
-std::vector<double> baffle_centres(int row, int periods);
+// half a period (Ng et al. 2014 layout; the paper does not print the lateral offset — our choice:
+// `aligned` puts R2 behind R1's baffles instead, the r2_layout choice "aligned").
+std::vector<double> baffle_centres(int row, int periods, bool aligned = false);
 
 // A settled packing: 40 kg × (width/0.3) of spheres between side walls and the gate.
 struct Packing {

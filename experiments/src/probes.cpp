@@ -12,15 +12,6 @@ using engine::Vec3;
 using metrics::kNaN;
 
 namespace {
-// M1 averages need at least this many particles per baffle period (saltating front particles
-// alone can set a spurious u_f maximum: experiments/README.md, "Probes").
-constexpr int kM1MinPerPeriod = 10;
-// Run-up: the 99th percentile of particle tops in the 3δ zone upstream of a row's face, if the
-// zone holds at least this many particles per period (robust to single saltating particles).
-constexpr int kRunupMinPerPeriod = 10;
-constexpr double kRunupPercentile = 0.99;
-constexpr double kRunupSlabDiameters = 3;
-
 // Reorders `v` (a scratch buffer).
 double percentile(std::vector<double>& v, double q) {
     if (v.empty()) return kNaN;
@@ -37,8 +28,16 @@ Probes::Probes(const Case& c, const Fidelity& f, const FlumeScene& scene)
       m1_(flume::m1_slab(c.mean_diameter())),
       slit_(flume::slit_slab(c.mean_diameter())),
       delta_(c.mean_diameter()),
-      m1_min_(kM1MinPerPeriod * f.periods),
-      runup_min_(kRunupMinPerPeriod * f.periods) {
+      // M1 averages need a minimum content (saltating front particles alone can set a spurious
+      // u_f maximum), the run-up slab too (robust to single saltating particles): choices.hpp.
+      m1_min_(f.choices.m1_min_count(c, f.periods)),
+      runup_min_(static_cast<int>(std::lround(f.choices.runup_min_per_period)) * f.periods),
+      runup_percentile_(f.choices.runup_percentile),
+      runup_slab_(f.choices.runup_slab),
+      static_speed_(f.choices.static_speed),
+      per_row_(3 + (c.family == "bi" ? c.mix.size() : 0)),
+      mean_(f.choices.force_interval, 2 * per_row_),
+      fine_(kFineInterval, 2) {
     if (c.family == "bi")
         for (const auto& sp : c.mix) {
             char nm[32];
@@ -60,7 +59,7 @@ void Probes::sample() {
 void Probes::flow() {
     const auto& P = sim_.particles();
     const double W = scene_.width;
-    double cnt = 0, sz = 0, su = 0, sm = 0, mom_in = 0, en_in = 0, mom_out = 0, en_out = 0;
+    double cnt = 0, sz = 0, su = 0, sm = 0, smu = 0, mom_in = 0, en_in = 0, mom_out = 0, en_out = 0;
     for (size_t i = 0; i < P.size(); ++i) {
         const Vec3& x = P.pos[i];
         const Vec3& v = P.vel[i];
@@ -71,6 +70,7 @@ void Probes::flow() {
             sz += x.z;
             su += v.x;
             sm += m;
+            smu += m * v.x;
             mom_in += m * v.x * std::fabs(v.x);
             en_in += ke * v.x;
         }
@@ -85,6 +85,7 @@ void Probes::flow() {
     s_["m1/mass"].push_back(sm * scene_.width_scale);
     s_["m1/h_f"].push_back(hf);
     s_["m1/u_f"].push_back(ok ? su / cnt : kNaN);
+    s_["m1/u_mass"].push_back(ok ? smu / sm : kNaN);
     s_["m1/phi_f"].push_back(ok ? sm / (flume::kDensity * hf * W * m1_.length()) : kNaN);
     // Fluxes per unit width through the M1 slab and the slab just past R1's slits:
     // momentum Σ m u|u| / Δl, kinetic energy Σ (½ m |v|²) u / Δl.
@@ -116,11 +117,69 @@ void Probes::front() {
     s_["m1/h_front"].push_back(fn > 0 ? 2 * fz / fn : kNaN);
 }
 
-// Row forces (x component: normal to the baffle faces), split static/dynamic and by species;
-// the run-up at the row.
+void Probes::row_loads(std::vector<double>& out, bool split) const {
+    out.assign(2 * per_row_, 0.0);
+    const auto& P = sim_.particles();
+    const double vstat2 = static_speed_ * static_speed_;
+    bool loaded = false;
+    for (int r = 0; r < 2; ++r)
+        for (int w : scene_.rows[r]) {
+            const Vec3& f = sim_.wall_load(w).force;
+            out[r * per_row_] += f.x;
+            loaded = loaded || f.x != 0 || f.y != 0 || f.z != 0;
+        }
+    if (split && loaded)
+        sim_.for_each_wall_contact([&](size_t i, int w, const Vec3& f) {
+            const int r = scene_.row_of_wall[static_cast<size_t>(w)];
+            if (r < 0) return;
+            double* row = &out[static_cast<size_t>(r) * per_row_];
+            (dot(P.vel[i], P.vel[i]) < vstat2 ? row[1] : row[2]) += f.x;
+            if (per_row_ > 3) row[3 + static_cast<size_t>(P.species[i])] += f.x;
+        });
+    for (double& x : out) x *= scene_.width_scale;
+}
+
+void Probes::after_step() {
+    const double t1 = sim_.time(), t0 = t1 - sim_.dt();
+    row_loads(loads_, true);
+    mean_.add(t0, t1, loads_.data());
+    fine_loads_ = {loads_[0], loads_[per_row_]};
+    fine_.add(t0, t1, fine_loads_.data());
+}
+
+std::array<double, 4> Probes::watched() const {
+    if (!c_.baffles()) return {};
+    const double t = sim_.time();
+    auto last = [&](const char* k) {
+        const auto it = s_.find(k);
+        return it == s_.end() || it->second.empty() ? 0.0 : it->second.back();
+    };
+    return {mean_.recent(0, t, 5), mean_.recent(per_row_, t, 5), last("runup/R1"),
+            last("runup/R2")};
+}
+
+void Probes::finish() {
+    if (!c_.baffles()) return;
+    const double t = sim_.time();
+    s_["mean/t"] = mean_.ends(t);
+    s_["fine/t"] = fine_.ends(t);
+    for (int r = 0; r < 2; ++r) {
+        const std::string R = r == 0 ? "R1" : "R2";
+        const size_t base = static_cast<size_t>(r) * per_row_;
+        s_["mean/" + R + "_total"] = mean_.means(base, t);
+        s_["mean/" + R + "_static"] = mean_.means(base + 1, t);
+        s_["mean/" + R + "_dynamic"] = mean_.means(base + 2, t);
+        for (size_t k = 0; k < species_suffix_.size(); ++k)
+            s_["mean/" + R + species_suffix_[k]] = mean_.means(base + 3 + k, t);
+        s_["fine/" + R + "_total"] = fine_.means(static_cast<size_t>(r), t);
+    }
+}
+
+// Row forces at the sample instant (x component: normal to the baffle faces), split static /
+// dynamic and by species; the run-up at the row.
 void Probes::row(int r) {
     const auto& P = sim_.particles();
-    const double vstat2 = flume::kStaticSpeed * flume::kStaticSpeed;
+    const double vstat2 = static_speed_ * static_speed_;
     double total = 0, stat = 0, dyn = 0;
     std::vector<double> by_species(c_.mix.size(), 0.0);
     for (int w : scene_.rows[r]) total += sim_.wall_load(w).force.x;
@@ -138,10 +197,10 @@ void Probes::row(int r) {
     const double face = r == 0 ? flume::kR1X : flume::kR2X;
     tops_.clear();
     for (size_t i = 0; i < P.size(); ++i)
-        if (P.pos[i].x >= face - kRunupSlabDiameters * delta_ && P.pos[i].x < face)
+        if (P.pos[i].x >= face - runup_slab_ * delta_ && P.pos[i].x < face)
             tops_.push_back(P.pos[i].z + P.radius[i]);
     const bool pile = static_cast<int>(tops_.size()) >= runup_min_;
-    s_["runup/R" + std::to_string(r + 1)].push_back(pile ? percentile(tops_, kRunupPercentile)
+    s_["runup/R" + std::to_string(r + 1)].push_back(pile ? percentile(tops_, runup_percentile_)
                                                          : 0.0);
 }
 

@@ -1,12 +1,14 @@
 #pragma once
 // The probes of a run: every sample of every series the registry defines (registry_defs.cpp,
 // "probes"; experiments/README.md, "Probes"), taken from the simulation at the sample instants.
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "catalog.hpp"
 #include "fidelity.hpp"
+#include "interval_means.hpp"
 #include "registry.hpp"
 #include "scene.hpp"
 
@@ -17,15 +19,28 @@ class Probes {
     Probes(const Case& c, const Fidelity& f, const FlumeScene& scene);
     // One sample of every probe that applies to the case, at the simulation's current time.
     void sample();
+    // After every step of a baffle case: the row forces of that step, held over the step, into
+    // the interval means (fine base interval and comparison interval).
+    void after_step();
+    // The interval-mean series (mean/, fine/) of the bins completed by the end of the run.
+    void finish();
+    // The fine base interval of the stored row totals (s).
+    static constexpr double kFineInterval = 1e-4;
     metrics::Series& series() { return s_; }
     double ek_max() const { return ek_max_; }
     double max_closure() const { return max_closure_; }  // energy closure error so far
     double m1_length() const { return m1_.length(); }
+    // What the end criterion watches: each row's force (the mean of its last five comparison
+    // intervals) and run-up at the last sample; zeros for a free case.
+    std::array<double, 4> watched() const;
 
   private:
     void flow();  // M1, the fluxes, the front
     void front();
     void row(int r);  // R1 (0) or R2 (1): forces and run-up
+    // The last force evaluation's row loads, scaled to W_F: per row total, static, dynamic, then
+    // one per species (bi). Splits only while a row is loaded.
+    void row_loads(std::vector<double>& out, bool split) const;
     void energy();
 
     const Case& c_;
@@ -34,12 +49,16 @@ class Probes {
     flume::Slab m1_, slit_;
     double delta_;
     int m1_min_, runup_min_;
+    double runup_percentile_, runup_slab_, static_speed_;
     std::vector<std::string> species_suffix_;  // "_d8", "_d16" (bi)
     metrics::Series s_;
     double ek_max_ = 0, max_closure_ = 0;
     // Scratch buffers reused by every sample (no allocation per sample once grown).
     std::vector<std::pair<double, size_t>> front_;
     std::vector<double> tops_;
+    size_t per_row_;  // channels per row: total, static, dynamic, species...
+    metrics::IntervalMeans mean_, fine_;
+    std::vector<double> loads_, fine_loads_;
 };
 
 }  // namespace bb::exp

@@ -59,6 +59,7 @@ std::vector<std::string> run_command_line(const std::string& case_name, const Ru
             std::snprintf(b, sizeof b, "%.17g", v);
             args.insert(args.end(), {flag, b});
         }
+    for (const auto& c : o.choices) args.insert(args.end(), {"--choice", c});
     return args;
 }
 

@@ -43,24 +43,15 @@ std::string now_utc() {
 }
 
 namespace {
-// The definitions the paper leaves open, as this code fixes them (experiments/README.md, "Scene
-// choices"): recorded in every results file.
+// The scene's choices (choices.hpp, experiments/CHOICES.md) and the definitions fixed by the
+// paper's words that go with them: recorded in every results file.
 std::string choices_json(const Fidelity& f) {
-    json::Object o{
-        {"m1_min_per_period", 10},
-        {"m1_length_diameters", paper::kM1LengthDiameters},
-        {"front_mass_share", paper::kFrontMassShare},
-        {"static_speed", flume::kStaticSpeed},
-        {"runup_percentile", 0.99},
-        {"runup_slab_diameters", 3},
-        {"runup_min_per_period", 10},
-        {"smoothing_points", paper::kSmoothPoints},
-        {"gate", "instant"},
-        {"rolling_friction", "type A"},
-        {"r2_layout", "staggered"},
-        {"periods", f.periods},
-        {"width_scaling", "forces and masses x 0.3 m / simulated width"},
-    };
+    json::Value o = f.choices.to_json();
+    o["m1_length_diameters"] = paper::kM1LengthDiameters;
+    o["front_mass_share"] = paper::kFrontMassShare;
+    o["smoothing_points"] = paper::kSmoothPoints;
+    o["periods"] = f.periods;
+    o["width_scaling"] = "forces and masses x 0.3 m / simulated width";
     return json::dump(o, -1);
 }
 }  // namespace

@@ -13,6 +13,7 @@
 #include <numeric>
 
 #include "bb/engine/simulation.hpp"
+#include "end_criterion.hpp"
 #include "flume.hpp"
 #include "hash.hpp"
 #include "io/error.hpp"
@@ -35,7 +36,7 @@ std::string parameter_key(const Case& c, const Fidelity& f) {
     json::Value fj = f.to_json();
     fj.object_mut().erase("measured_error");
     return "case=" + c.name + " probes=" + std::to_string(kProbeVersion) +
-           " fidelity=" + json::dump(fj, -1);
+           " fidelity=" + json::dump(fj, -1) + " choices=" + json::dump(f.choices.to_json(), -1);
 }
 
 Fidelity fidelity_for(const RunOptions& opt) {
@@ -53,6 +54,7 @@ Fidelity fidelity_for(const RunOptions& opt) {
     if (opt.sample_interval > 0) f.sample_interval = opt.sample_interval;
     if (opt.young_floor > 0) f.young_floor = opt.young_floor;
     if (opt.seed > 0) f.seed = opt.seed;
+    f.choices = Choices::parse(opt.choices);
     return f;
 }
 
@@ -154,29 +156,44 @@ class Progress {
     double packing_;
 };
 
-// The time loop: a sample every `every` steps until the horizon or the stated end criterion.
-// Returns why it stopped.
-std::string time_loop(FlumeScene& scene, Probes& probes, const Fidelity& f, const RunOptions& opt,
-                      long long every, Progress& progress, RunRecord& rec) {
+// What the end criterion sees at a sample.
+EndCriterion::Sample end_sample(const FlumeScene& scene, const Probes& probes) {
+    const engine::Simulation& sim = *scene.sim;
+    EndCriterion::Sample s;
+    s.t = sim.time();
+    s.ek = sim.kinetic_energy();
+    s.ed = scene.ledger ? sim.ledger().dissipated_total() : kNaN;
+    s.watched = probes.watched();
+    return s;
+}
+
+// The time loop: a sample every `every` steps until the horizon, an empty domain or the stated
+// end criterion (end_criterion.hpp). Returns why it stopped.
+std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fidelity& f,
+                      const RunOptions& opt, long long every, Progress& progress, RunRecord& rec) {
     engine::Simulation& sim = *scene.sim;
     const double dt = sim.dt();
+    EndCriterion end(c.baffles(), scene.ledger, scene.e0);
     probes.sample();
+    end.observe(end_sample(scene, probes));
     const long long snap_every =
         opt.snapshot_interval > 0 ? std::max(1LL, std::llround(opt.snapshot_interval / dt)) : 0;
     if (snap_every) take_snapshot(sim, rec);
     long long steps_done = 0;
     while (sim.time() < f.max_time - 0.5 * dt) {
-        sim.step(every);
+        // One step at a time (as fast as step(every)): the row forces are accumulated into
+        // their interval means after every step.
+        for (long long k = 0; k < every; ++k) {
+            sim.step(1);
+            if (c.baffles()) probes.after_step();
+        }
         steps_done += every;
+        scene.release_gate();
         probes.sample();
         if (snap_every && steps_done % snap_every < every) take_snapshot(sim, rec);
         if (sim.particles().size() == 0) return "domain empty";
-        // Stated end criterion: after 0.5 s, kinetic energy below 0.2 % of E_0 and below 1 % of
-        // its own peak: the flow has stopped or left and the peaks have passed.
-        const double ek = sim.kinetic_energy();
-        if (f.early_stop && sim.time() > 0.5 && ek < 0.002 * scene.e0 &&
-            ek < 0.01 * probes.ek_max())
-            return "kinetic energy decayed (E_k < 0.2 % E_0 and < 1 % of its peak)";
+        const auto why = end.observe(end_sample(scene, probes));
+        if (f.early_stop && why) return *why;
         progress.tick(sim, f.max_time);
     }
     return "max_time reached";
@@ -211,6 +228,10 @@ void record_run(const FlumeScene& scene, const Probes& probes, const Packing& pk
     a["threads"] = opt.threads;
     a["particles_initial"] = static_cast<double>(pk.pos.size());
     a["packing_height"] = pk.height;
+    // The block's solid fraction: the spheres' volume over 0.4 m x W x its settled height.
+    double volume = 0;
+    for (double r : pk.radius) volume += 4.0 / 3.0 * M_PI * r * r * r;
+    a["packing_solid_fraction"] = volume / (flume::kGateX * scene.width * pk.height);
     a["m1_length"] = probes.m1_length();
 }
 }  // namespace
@@ -236,12 +257,13 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
                     scene.sim->dt(), scene.dt_over_rayleigh, scene.width);
     Progress progress(opt.verbose, wall0, packing_time);
     RunRecord rec;
-    const std::string end_reason = time_loop(scene, probes, f, opt, every, progress, rec);
+    const std::string end_reason = time_loop(c, scene, probes, f, opt, every, progress, rec);
     const double wall = seconds_since(wall0);
     if (opt.verbose)
         std::printf("%s%s: %s at t = %.3f s after %s\n", progress.tty() ? "\n" : "", c.name.c_str(),
                     end_reason.c_str(), scene.sim->time(), fmt_time(wall).c_str());
 
+    probes.finish();
     rec.series = std::move(probes.series());
     record_run(scene, probes, pk, f, opt, every, wall, packing_time, rec);
     rec.attrs_str["end_reason"] = end_reason;

@@ -28,6 +28,8 @@ struct RunOptions {
     double sample_interval = 0;  // probe sampling interval (s)
     double young_floor = 0;      // lowest softened modulus (Pa)
     int seed = 0;                // packing seed
+    // Scene choices, `name=value` (choices.hpp; --choice).
+    std::vector<std::string> choices;
 };
 
 // Everything a run measured, before it is written.

@@ -35,7 +35,8 @@ engine::SimulationConfig scene_config(const Case& c, const Fidelity& f, int thre
 
 FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int threads) {
     int mp, mf, mb;
-    engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
+    engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb,
+                                                f.choices.rolling == "type A", true);
     FlumeScene s;
     s.width = f.width();
     const engine::SimulationConfig cfg = scene_config(c, f, threads, s.width);
@@ -47,12 +48,19 @@ FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int 
     if (c.baffles()) {
         for (int row = 0; row < 2; ++row) {
             const double x0 = row == 0 ? flume::kR1X : flume::kR2X;
-            for (double yc : baffle_centres(row + 1, f.periods))
+            for (double yc : baffle_centres(row + 1, f.periods, f.choices.r2_layout == "aligned"))
                 s.rows[row].push_back(sim.add_box(
                     {x0, yc - 0.5 * flume::kBaffleSize, 0},
                     {x0 + flume::kBaffleSize, yc + 0.5 * flume::kBaffleSize, flume::kBaffleHeight},
                     mb, "baffle"));
         }
+    }
+    if (f.choices.gate_speed > 0) {
+        // The gate as a box 20 mm thick at the packing's gate face (x = 0.4 m), across every y,
+        // taller than the block, lifted vertically.
+        s.gate = sim.add_box({flume::kGateX, -1, 0}, {flume::kGateX + 0.02, 1, 1.0}, mf, "gate");
+        sim.set_wall_velocity(s.gate, {0, 0, f.choices.gate_speed});
+        s.gate_clear_time = (pk.height + c.max_diameter()) / f.choices.gate_speed;
     }
     s.row_of_wall.assign(sim.walls().size(), -1);
     for (int row = 0; row < 2; ++row)
@@ -63,6 +71,13 @@ FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int 
     s.width_scale = flume::kPaperWidth / s.width;
     s.e0 = sim.potential_energy() + sim.kinetic_energy();
     return s;
+}
+
+bool FlumeScene::release_gate() {
+    if (gate < 0 || sim->time() < gate_clear_time) return false;
+    sim->remove_wall(gate);
+    gate = -1;
+    return true;
 }
 
 }  // namespace bb::exp

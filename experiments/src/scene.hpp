@@ -23,10 +23,18 @@ struct FlumeScene {
     bool ledger = false;
     // Which row a wall belongs to (0 for R1, 1 for R2), -1 for a flume wall.
     std::vector<int> row_of_wall;
+    // The gate when it is lifted (choice gate_speed > 0): its wall, and the time at which its
+    // lower edge has cleared the block (then it is removed); -1 / 0 when removed at once.
+    int gate = -1;
+    double gate_clear_time = 0;
+    // Removes the lifted gate once it has cleared the block; true when it did.
+    bool release_gate();
 };
 
-// Side walls and gate gone, y periodic, gravity turned to θ (the flume is not rotated), outlet
-// at x = 4 m, energy datum at the distal end (Eq. 3).
+// Side walls gone, y periodic, gravity turned to θ (the flume is not rotated), outlet at x = 4 m,
+// energy datum at the distal end (Eq. 3). The gate is gone at t = 0, or (gate_speed > 0) a 20 mm
+// box at the gate's face that rises at that speed from t = 0 and is removed when its lower edge
+// is a largest diameter above the block's top.
 FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int threads);
 
 }  // namespace bb::exp

@@ -19,8 +19,20 @@ namespace bb::exp {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const std::set<std::string> kOverrideKeys = {
-    "periods", "young",           "young_floor", "dt_over_rayleigh",
-    "skin",    "sample_interval", "seed",        "early_stop"};
+    "periods",         "young", "young_floor", "dt_over_rayleigh", "skin",
+    "sample_interval", "seed",  "early_stop",  "choices"};
+
+// A rung's scene choices as --choice items (choices.hpp): {"gate_speed": 1, "rolling": "none"}.
+std::vector<std::string> choice_items(const json::Value& v) {
+    std::vector<std::string> out;
+    if (!v.is_object()) return out;
+    for (const auto& [k, x] : v.object()) {
+        char b[64];
+        if (x.is_number()) std::snprintf(b, sizeof b, "%.10g", x.number());
+        out.push_back(k + "=" + (x.is_number() ? std::string(b) : x.string("choice " + k)));
+    }
+    return out;
+}
 
 std::vector<std::string> strings(const json::Value& v, const std::string& what) {
     std::vector<std::string> out;
@@ -86,7 +98,13 @@ Ladders parse_ladders(const json::Value& doc, const std::string& source) {
             if (!kOverrideKeys.count(k))
                 throw UserError(where + ": unknown override '" + k +
                                 "' (known: periods, young, young_floor, dt_over_rayleigh, skin, "
-                                "sample_interval, seed, early_stop)");
+                                "sample_interval, seed, early_stop, choices)");
+            if (k == "choices") {
+                if (!val.is_object())
+                    throw UserError(where + ": override 'choices' must be an object");
+                Choices::parse(choice_items(val));  // unknown names and bad values are errors
+                continue;
+            }
             if (k == "early_stop" ? !val.is_bool() : !(val.is_number() && val.number() > 0))
                 throw UserError(where + ": override '" + k + "' must be " +
                                 (k == "early_stop" ? "true or false" : "a positive number"));
@@ -145,6 +163,7 @@ RunOptions rung_options(const Rung& r, const Case& c, const std::string& out_roo
     o.sample_interval = v.get("sample_interval", 0.0);
     o.seed = static_cast<int>(v.get("seed", 0.0));
     o.early_stop = v.get_bool("early_stop", true);
+    if (v.has("choices")) o.choices = choice_items(v.at("choices"));
     const double ratio = v.get("dt_over_rayleigh", 0.0);
     if (ratio > 0) {
         const Fidelity f = fidelity_for(o);

@@ -61,6 +61,9 @@ CLI::Validator whole_number(long lo, long hi) {
 }
 
 void add_run_options(CLI::App* cmd, RunOptions& o) {
+    cmd->add_option("--choice", o.choices,
+                    "a scene choice name=value, repeatable (experiments/CHOICES.md; e.g. "
+                    "gate_speed=1, m1_min=layer, rolling=none, r2_layout=aligned)");
     cmd->add_option("--fidelity", o.fidelity,
                     "fidelity profile: paper, fast, quick, or smoke (a test profile); see "
                     "experiments/fidelity.json");

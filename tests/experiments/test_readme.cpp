@@ -22,6 +22,17 @@ TEST(Readme, RegistryTablesAreCurrent) {
     ASSERT_NE(b, std::string::npos) << "no registry:end marker in " << path;
     const std::string have = text.substr(a + begin.size(), b - a - begin.size());
     const std::string want = bb::metrics::registry_markdown(bb::ref::reference_dir());
-    EXPECT_EQ(have, want) << "experiments/README.md's registry tables are stale: replace the "
-                             "lines between its markers by `bafflebench metrics --markdown`";
+    // The first line that differs, not the whole tables.
+    std::istringstream h(have), w(want);
+    std::string lh, lw;
+    int line = 0;
+    while (std::getline(w, lw)) {
+        ++line;
+        if (!std::getline(h, lh) || lh != lw) break;
+        lw.clear();
+    }
+    EXPECT_TRUE(have == want) << "experiments/README.md's registry tables are stale (table line "
+                              << line << ": want\n" << lw << "\nhave\n" << lh
+                              << "): replace the lines between its markers by `bafflebench "
+                                 "metrics --markdown`";
 }

@@ -30,6 +30,9 @@ metrics::Series free_series() {
     s["m1/phi_f"] = {kNaN, 0.40, 0.55, 0.50, 0.30};
     s["m1/x_front"] = {0.5, 2.0, 2.27, 2.5, 3.0};  // the front reaches M1 at sample 2
     s["m1/h_front"] = {0.1, 0.02, 0.018, 0.03, 0.04};
+    s["m1/n_particles"] = {5, 30, 60, 120, 8};
+    s["m1/mass"] = {0.1, 0.6, 1.2, 2.4, 0.2};
+    s["m1/u_mass"] = {kNaN, 2.9, 3.4, 3.3, kNaN};
     s["energy/E_k"] = {0.0, 10.0, 24.0, 18.0, 5.0};
     s["energy/E_p"] = {80.0, 60.0, 30.0, 10.0, 2.0};
     s["energy/E_d_pp"] = {0.0, 2.0, 5.0, 8.0, 9.6};
@@ -44,7 +47,7 @@ metrics::Series free_series() {
 TEST(Registry, FreeFlowMetricsFromTheM1Series) {
     const exp::Case& c = exp::find_case("mono-d10-a35-free");
     const auto s = free_series();
-    const metrics::MemoryCase v(c, s, {{"E_0", 80.0}});
+    const metrics::MemoryCase v(c, s, {{"E_0", 80.0}, {"periodic_width", 0.1}});
     EXPECT_EQ(m(v, "u_f_max"), 3.5);     // NaN samples are not maxima
     EXPECT_EQ(m(v, "h_f_max"), 0.05);    // at t = 0.3
     EXPECT_EQ(m(v, "phi_f_max"), 0.55);  // at t = 0.2: the maximum over time, not at h_f_max
@@ -67,6 +70,23 @@ TEST(Registry, FreeFlowMetricsFromTheM1Series) {
     EXPECT_HAND(m(v, "E_d_pb_peak_frac"), 0.015);
     EXPECT_HAND(m(v, "E_d_pb_final_frac"), 0.01375);
     EXPECT_HAND(m(v, "E_r_final_frac"), 0.25);
+    // The other M1 reductions (one period: periodic_width 0.1 m). At least 50 spheres: samples
+    // 2 and 3, u max 3.5, h max 0.05; at least 100: sample 3 only, u 3.2, h 0.05, N_Fr
+    // 3.2 / 0.633872 = 5.04834. u at the time of h_f_max (sample 3): 3.2. Passage means,
+    // weighted by M1's mass: u (0.6·2.9 + 1.2·3.4 + 2.4·3.3) / 4.2 = 13.74 / 4.2 = 3.27143;
+    // h (0.6·0.02 + 1.2·0.03 + 2.4·0.05 + 0.2·0.01) / 4.4 = 0.17 / 4.4 = 0.0386364; N_Fr
+    // 3.27143 / sqrt(9.81 × 0.0386364 × 0.819152) = 3.27143 / 0.557206 = 5.87114.
+    EXPECT_EQ(m(v, "u_f_max_n50"), 3.5);
+    EXPECT_EQ(m(v, "h_f_max_n50"), 0.05);
+    EXPECT_EQ(m(v, "u_f_max_n100"), 3.2);
+    EXPECT_EQ(m(v, "h_f_max_n100"), 0.05);
+    EXPECT_HAND(m(v, "N_Fr_n100"), 5.04834);
+    EXPECT_HAND(m(v, "N_Fr_n50"), 5.52162);
+    EXPECT_EQ(m(v, "u_f_at_h_f_max"), 3.2);
+    EXPECT_HAND(m(v, "N_Fr_at_h_f_max"), 5.04834);
+    EXPECT_HAND(m(v, "u_f_passage_mean"), 3.27143);
+    EXPECT_HAND(m(v, "h_f_passage_mean"), 0.0386364);
+    EXPECT_HAND(m(v, "N_Fr_passage_mean"), 5.87114);
     // A free case has no row forces: baffle metrics are not part of its summary.
     const auto sum = metrics::summarise(v);
     EXPECT_EQ(sum.count("F_R1_peak"), 0u);
@@ -75,9 +95,11 @@ TEST(Registry, FreeFlowMetricsFromTheM1Series) {
 
 namespace {
 
-// A baffle run (10 mm, 35°), 200 samples 1 ms apart. The R1 force is 100 + 40 cos(2π 8 (i+½)/200)
-// N: the 5-point window keeps 1 - (8·5/200)² = 0.96 of a bin-8 cosine (its end means are equal,
-// so the detrending line is a constant); R2 is 0.45 of it.
+// A baffle run (10 mm, 35°), 200 samples 1 ms apart. The interval-mean R1 force (mean/, 1 ms
+// intervals ending at (i + 1) ms) is 100 + 40 cos(2π 8 (i+½)/200) N: the 5-point window keeps
+// 1 - (8·5/200)² = 0.96 of a bin-8 cosine (its end means are equal, so the detrending line is a
+// constant); R2 is 0.45 of it. The instantaneous samples (force/) are 3 × that, so a metric
+// reading the wrong group shows. The 0.1 ms fine series holds each 1 ms mean ten times.
 metrics::Series baffle_series() {
     metrics::Series s;
     const int n = 200;
@@ -85,12 +107,19 @@ metrics::Series baffle_series() {
         const double cosine = std::cos(2 * M_PI * 8 * (i + 0.5) / n);
         const double f1 = 100 + 40 * cosine;
         s["t"].push_back(1e-3 * i);
-        s["force/R1_total"].push_back(f1);
-        s["force/R1_static"].push_back(0.3 * f1);
-        s["force/R1_dynamic"].push_back(0.7 * f1);
-        s["force/R2_total"].push_back(0.45 * f1);
-        s["force/R2_static"].push_back(0.1 * f1);
-        s["force/R2_dynamic"].push_back(0.35 * f1);
+        s["mean/t"].push_back(1e-3 * (i + 1));
+        s["mean/R1_total"].push_back(f1);
+        s["mean/R1_static"].push_back(0.3 * f1);
+        s["mean/R1_dynamic"].push_back(0.7 * f1);
+        s["mean/R2_total"].push_back(0.45 * f1);
+        s["mean/R2_static"].push_back(0.1 * f1);
+        s["mean/R2_dynamic"].push_back(0.35 * f1);
+        s["force/R1_total"].push_back(3 * f1);
+        s["force/R2_total"].push_back(3 * 0.45 * f1);
+        for (int k = 0; k < 10; ++k) {
+            s["fine/R1_total"].push_back(f1);
+            s["fine/R2_total"].push_back(0.45 * f1);
+        }
         // Run-up: 0 until sample 50, rising 3 mm per sample to 0.15 m at sample 100, then
         // falling 2 mm per sample; R2 a third of it.
         const double ru = i < 50 ? 0.0 : i <= 100 ? 0.003 * (i - 50) : 0.15 - 0.002 * (i - 100);
@@ -115,27 +144,35 @@ TEST(Registry, RowForceRunUpAndJetMetrics) {
     auto s = baffle_series();
     for (auto& [k, v] : metrics::derived_series(c, s)) s[k] = v;
     const metrics::MemoryCase v(c, s, {});
-    // Samples nearest the cosine's crest are i = 24 and 25 ((i+½)·8/200 = 0.98, 1.02):
-    // cos(0.04π) = 0.992115. Smoothed peak 100 + 0.96·40·0.992115 = 138.097; raw 139.685.
+    // Intervals nearest the cosine's crest are i = 24 and 25 ((i+½)·8/200 = 0.98, 1.02):
+    // cos(0.04π) = 0.992115. Smoothed peak 100 + 0.96·40·0.992115 = 138.097.
     EXPECT_HAND(m(v, "F_R1_peak"), 138.097);
-    EXPECT_HAND(m(v, "F_R1_peak_raw"), 139.685);
     EXPECT_HAND(m(v, "F_R2_peak"), 0.45 * 138.097);
+    // The instantaneous samples: smoothed 3 × 138.097, raw 3 × (100 + 40·0.992115) = 419.054.
+    EXPECT_HAND(m(v, "F_R1_peak_instant"), 3 * 138.097);
+    EXPECT_HAND(m(v, "F_R1_peak_raw"), 419.054);
+    // The fine series re-binned to 1 ms is the mean/ series again: the same peak.
+    EXPECT_HAND(m(v, "F_R1_peak_1ms"), 138.097);
+    // Re-binned to 10 ms (20 intervals), the cosine is still bin 8 (each 10 ms average is a
+    // cosine at the group's centre, g + ½), above the 5-point cut-off 20/5 = 4 bins: removed,
+    // with equal end means; the smoothed series is its mean, 100 N.
+    EXPECT_HAND(m(v, "F_R1_peak_10ms"), 100.0);
     EXPECT_HAND(m(v, "R2_over_R1_force"), 0.45);
     EXPECT_HAND(m(v, "force_attenuation_R2"), 0.55);
-    EXPECT_HAND(m(v, "raw_over_smoothed_R1"), 139.685 / 138.097);
+    EXPECT_HAND(m(v, "raw_over_smoothed_R1"), 419.054 / 138.097);
     EXPECT_HAND(m(v, "static_share_R1_at_peak"), 0.3);
     EXPECT_HAND(m(v, "dynamic_share_R1_at_peak"), 0.7);
-    // Impulse: the trapezoid sum is Δt [Σ y - (y_0 + y_199)/2]; the cosine sums to zero over
-    // its 8 whole periods and y_0 = y_199 = 139.685: 1e-3 (20000 - 139.685) = 19.8603 N s.
-    EXPECT_HAND(m(v, "impulse_R1"), 19.8603);
-    EXPECT_HAND(m(v, "impulse_R1_dynamic"), 0.7 * 19.8603);
+    // Impulse: Σ mean × 1 ms; the cosine sums to zero over its 8 whole periods: 200 × 100 × 1e-3
+    // = 20 N s.
+    EXPECT_HAND(m(v, "impulse_R1"), 20.0);
+    EXPECT_HAND(m(v, "impulse_R1_dynamic"), 14.0);
     EXPECT_HAND(m(v, "dynamic_share_R1_impulse"), 0.7);
-    EXPECT_HAND(m(v, "impulse_R2"), 0.45 * 19.8603);
+    EXPECT_HAND(m(v, "impulse_R2"), 9.0);
     // Run-up: peak 0.15 m at sample 100; first above 2 δ = 0.02 m at sample 57 (0.021 m).
     EXPECT_HAND(m(v, "runup_R1_max"), 0.15);
     EXPECT_HAND(m(v, "runup_R2_max"), 0.05);
     EXPECT_HAND(m(v, "t_runup_peak"), 0.100);
-    EXPECT_HAND(m(v, "t_runup_start"), 0.057);
+    EXPECT_HAND(m(v, "t_runup_above_2delta"), 0.057);
     // Jet window 40..100 (61 samples): mean of 0.5 i is 0.5 × 70 = 35 N/m over a constant
     // 100 N/m in M1 -> 0.35; mean of 2 i is 140 W/m over 500 W/m -> 0.28.
     EXPECT_HAND(m(v, "flux_momentum_out_mean"), 35.0);
@@ -146,14 +183,33 @@ TEST(Registry, RowForceRunUpAndJetMetrics) {
     EXPECT_TRUE(std::isnan(m(v, "share_d16_R1_at_peak")));
 }
 
+TEST(Registry, SplitsAreReadInTheIntervalOfTheSmoothedPeak) {
+    // One symmetric bump, 50 + 100 exp(-((i - 130)/12)²) N in 1 ms intervals: its smoothed peak
+    // stays at i = 130 (the window and the detrending are symmetric about it to 1e-5: the end
+    // means differ by 100 e^-45), which ends at 131 ms. The static part grows linearly, i / 200
+    // of the total: 0.65 there; a share read at another interval would differ.
+    const exp::Case& c = exp::find_case("mono-d10-a35-baffle");
+    metrics::Series s;
+    for (int i = 0; i < 200; ++i) {
+        const double f = 50 + 100 * std::exp(-std::pow((i - 130) / 12.0, 2));
+        s["mean/t"].push_back(1e-3 * (i + 1));
+        s["mean/R1_total"].push_back(f);
+        s["mean/R1_static"].push_back(f * i / 200.0);
+    }
+    for (auto& [k, v] : metrics::derived_series(c, s)) s[k] = v;
+    const metrics::MemoryCase v(c, s, {});
+    EXPECT_HAND(m(v, "t_F_R1_peak"), 0.131);
+    EXPECT_HAND(m(v, "static_share_R1_at_peak"), 0.65);
+}
+
 TEST(Registry, SpeciesShareOfABidisperseCase) {
     const exp::Case& c = exp::find_case("bi-psd4-a45-baffle");
     auto s = baffle_series();
     for (const std::string R : {"R1", "R2"}) {
-        s["force/" + R + "_d8"] = s["force/" + R + "_total"];
-        s["force/" + R + "_d16"] = s["force/" + R + "_total"];
-        for (auto& x : s["force/" + R + "_d8"]) x *= 0.62;
-        for (auto& x : s["force/" + R + "_d16"]) x *= 0.38;
+        s["mean/" + R + "_d8"] = s["mean/" + R + "_total"];
+        s["mean/" + R + "_d16"] = s["mean/" + R + "_total"];
+        for (auto& x : s["mean/" + R + "_d8"]) x *= 0.62;
+        for (auto& x : s["mean/" + R + "_d16"]) x *= 0.38;
     }
     for (auto& [k, v] : metrics::derived_series(c, s)) s[k] = v;
     const metrics::MemoryCase v(c, s, {});
@@ -234,7 +290,8 @@ TEST(Registry, EveryMetricIsDocumentedAndEveryReadIsKnown) {
         EXPECT_TRUE((mt.of_case != nullptr) != (mt.of_pair != nullptr)) << mt.name;
         for (const auto& r : mt.reads) {
             if (r.rfind("series:", 0) == 0) {
-                EXPECT_TRUE(metrics::find_probe(r.substr(7))) << mt.name << " reads " << r;
+                const std::string probe = r.substr(7, r.find(' ') - 7);
+                EXPECT_TRUE(metrics::find_probe(probe)) << mt.name << " reads " << r;
             } else if (r.rfind("attr:", 0) != 0) {
                 const std::string name = r.substr(0, r.find(' '));
                 EXPECT_TRUE(metrics::find(name)) << mt.name << " reads " << r;

@@ -76,7 +76,7 @@ TEST(ResultsFile, WhatIsWrittenIsRead) {
     EXPECT_EQ(*r.file->series("force/R1_total"), w.series.at("force/R1_total"));
     EXPECT_TRUE(std::isnan(r.file->series("m1/u_f")->at(0)));
     EXPECT_EQ(r.file->series("runup/R1"), nullptr);  // not written
-    EXPECT_EQ(r.file->metric("F_R1_peak"), 211.5);    // as stored, not recomputed
+    EXPECT_EQ(r.file->metric("F_R1_peak"), 211.5);   // as stored, not recomputed
     EXPECT_EQ(r.file->attr("E_0"), 72.5);
 }
 

@@ -1,0 +1,52 @@
+#pragma once
+// What the paper leaves open, as named options of the case scene (experiments/CHOICES.md for the
+// rule behind each default). Every choice is part of a result's parameter key and is written to
+// the results file's `choices` attribute; `--choice name=value` (run, sweep) and a trade rung's
+// "choices" override set them. The defaults are the code's behaviour before the choices were
+// options.
+#include <string>
+#include <vector>
+
+#include "catalog.hpp"
+#include "io/json.hpp"
+
+namespace bb::exp {
+
+struct Choices {
+    // Gate removal: 0 removes the gate at once; > 0 lifts it vertically at this speed (m/s).
+    // t = 0 is the gate's activation ("the trigger gate is then opened").
+    double gate_speed = 0;
+    // M1's minimum content for h_f, u_f, phi_f: spheres per 0.1 m period, or "layer" for one
+    // particle layer over M1's base, N >= 4 W / delta (W the simulated width).
+    std::string m1_min = "10";
+    // The interval of the interval-mean row force whose 5-point smoothed peak is Tables 6 and 8
+    // (s); a multiple of the 0.1 ms fine base interval.
+    double force_interval = 1e-3;
+    // Rolling friction of the run: "type A" (EDEM's constant torque, Eq. 24) or "none" (mu_r = 0).
+    std::string rolling = "type A";
+    // Run-up: this percentile of the sphere tops z + r in a slab of `runup_slab` delta upstream of
+    // the row face, once the slab holds `runup_min_per_period` spheres per period (else 0).
+    double runup_percentile = 0.99, runup_slab = 3, runup_min_per_period = 10;
+    // Dead zone: a baffle-contact sphere slower than this is static (m/s).
+    double static_speed = 0.1;
+    // R2: "staggered" by half a period behind R1's slits, or "aligned" with R1.
+    std::string r2_layout = "staggered";
+    // The release packing: settled with Table 1's friction ("table1") or without friction
+    // between spheres ("frictionless", a denser block).
+    std::string packing = "table1";
+
+    // Sets one choice from text; throws bb::UserError naming the choice and what it accepts.
+    void set(const std::string& name, const std::string& value);
+    // `name=value` items (the --choice option).
+    static Choices parse(const std::vector<std::string>& items);
+    json::Value to_json() const;
+    // name=value of each choice that is not its default (for a child's command line).
+    std::vector<std::string> non_default() const;
+    // The M1 minimum count for a case on `periods` baffle periods.
+    int m1_min_count(const Case& c, int periods) const;
+};
+
+// The names, in the order to_json writes them.
+const std::vector<std::string>& choice_names();
+
+}  // namespace bb::exp

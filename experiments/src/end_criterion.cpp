@@ -1,0 +1,35 @@
+#include "end_criterion.hpp"
+
+#include <cmath>
+
+namespace bb::exp {
+
+std::optional<std::string> EndCriterion::observe(const Sample& s) {
+    ek_max_ = std::max(ek_max_, s.ek);
+    if (!baffles_) {
+        if (s.t > kEarliest && s.ek < kEkOfE0 * e0_ && s.ek < kEkOfPeak * ek_max_)
+            return "kinetic energy decayed (E_k < 0.2 % E_0 and < 1 % of its peak)";
+        return std::nullopt;
+    }
+    for (size_t k = 0; k < best_.size(); ++k)
+        if (!seen_ || s.watched[k] > best_[k]) {
+            best_[k] = s.watched[k];
+            best_t_[k] = s.t;
+        }
+    seen_ = true;
+    ed_.emplace_back(s.t, s.ed);
+    while (ed_.size() >= 2 && ed_[1].first <= s.t - kHold) ed_.pop_front();
+    if (s.t <= kEarliest) return std::nullopt;
+    for (double t : best_t_)
+        if (s.t - t < kHold) return std::nullopt;
+    if (ledger_) {
+        if (ed_.front().first > s.t - kHold) return std::nullopt;
+        if (!(s.ed - ed_.front().second < kEdSettled * e0_)) return std::nullopt;
+        return "peaks passed (no new force or run-up maximum for 0.5 s) and E_d settled "
+               "(< 0.5 % of E_0 in 0.5 s)";
+    }
+    if (!(s.ek < kEkOfPeak * ek_max_)) return std::nullopt;
+    return "peaks passed (no new force or run-up maximum for 0.5 s) and E_k < 1 % of its peak";
+}
+
+}  // namespace bb::exp
