@@ -253,6 +253,120 @@ def fig16(data, out):
     return save(fig, out, "fig16"), ""
 
 
+QUANTITY_LABELS = {"u_f_max": "u_f,max", "h_f_max": "h_f,max", "h_f_fro": "h_f,fro",
+                   "N_Fr": "N_Fr", "N_Fr_prime": "N'_Fr", "F_peak R1": "F R1", "F_peak R2": "F R2",
+                   "h_r_peak R1": "h_r R1", "h_r_peak R2": "h_r R2"}
+QUANTITY_MARKERS = ["o", "s", "D", "^", "v"]
+
+
+def plain_log_ticks(ax):
+    """Plain numbers on both log axes (no 2x10^-2 labels that overlap): 1, 2, 5 per decade, or
+    three round numbers when the axis spans less than a factor of 4 (the log locator would fall
+    back to a tick every quarter unit)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
+    for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+        narrow = lo > 0 and hi / lo < 4
+        axis.set_major_locator(MaxNLocator(nbins=3) if narrow else
+                               LogLocator(base=10, subs=(1, 2, 5)))
+        axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        axis.set_minor_formatter(NullFormatter())
+
+
+def parity_panel(ax, sel, norm, cmap):
+    """One quantity family: ours against published on log axes, each quantity's band shaded."""
+    import numpy as np
+    quantities = []
+    for p in sel:
+        if p["quantity"] not in quantities:
+            quantities.append(p["quantity"])
+    lo = min(min(p["published"], p["ours"]) for p in sel)
+    hi = max(max(p["published"], p["ours"]) for p in sel)
+    lo, hi = lo / 1.3, hi * 1.3
+    for q in quantities:
+        qs = [p for p in sel if p["quantity"] == q]
+        rel, ab = qs[0].get("rel"), qs[0].get("abs")
+        if rel is None and ab is None:
+            continue
+        x = np.geomspace(min(p["published"] for p in qs) / 1.25,
+                         max(p["published"] for p in qs) * 1.25, 60)
+        half = np.maximum(x * (rel or 0.0), ab or 0.0)
+        ax.fill_between(x, np.maximum(x - half, lo / 10), x + half, color="0.82", lw=0, zorder=0)
+    ax.plot([lo, hi], [lo, hi], c="0.3", lw=0.6, zorder=1)
+    for k, q in enumerate(quantities):
+        qs = [p for p in sel if p["quantity"] == q]
+        for fam, filled in [("mono", True), ("bi", False)]:
+            fs = [p for p in qs if p["family"] == fam]
+            if not fs:
+                continue
+            colours = [cmap(norm(p["slope"])) for p in fs]
+            ax.scatter([p["published"] for p in fs], [p["ours"] for p in fs], s=22,
+                       marker=QUANTITY_MARKERS[k % len(QUANTITY_MARKERS)],
+                       c=colours if filled else "none", edgecolors=colours, linewidths=0.9,
+                       zorder=2, label=f"{QUANTITY_LABELS.get(q, q)} ({fam})")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(lo, hi)
+    plain_log_ticks(ax)
+    ax.legend(fontsize=6, loc="upper left", handletextpad=0.2, borderpad=0.3, labelspacing=0.2)
+    within = sum(1 for p in sel if p["status"] == "pass")
+    return within
+
+
+def parity_axes(ax, sel, norm, cmap, title, narrow=False):
+    """Draws `sel` on `ax` with its title (on two lines for a narrow axes) and labels."""
+    within = parity_panel(ax, sel, norm, cmap)
+    ax.set_title(f"{title}:" + ("\n" if narrow else " ") + f"{within} of {len(sel)} within band",
+                 fontsize=8.5)
+    ax.set_xlabel("published", fontsize=8)
+    ax.set_ylabel("ours", fontsize=8)
+    ax.tick_params(labelsize=7)
+
+
+def parity_fig(data, out):
+    """The first screen: ours against published for every compared cell of Tables 3-8, one panel
+    per quantity family, the tolerance band shaded, colour by slope (filled mono, open bi). Flow
+    depth and speed differ by two decades: their panel holds them side by side."""
+    par = data.get("parity", {})
+    pts = par.get("points", [])
+    if not pts:
+        return None, "no table cell compared yet (no finished case with a published counterpart)"
+    from matplotlib.colors import Normalize
+    from matplotlib.gridspec import GridSpec, GridSpecFromSubplotSpec
+    norm, cmap = Normalize(vmin=25, vmax=45), plt.get_cmap("viridis")
+    fig = plt.figure(figsize=(7.8, 6.6))
+    grid = GridSpec(2, 2, figure=fig, left=0.08, right=0.89, bottom=0.07, top=0.91,
+                    wspace=0.28, hspace=0.38)
+    for k, panel in enumerate(par.get("panels", [])):
+        sel = [p for p in pts if p["panel"] == panel]
+        cell = grid[k // 2, k % 2]
+        if not sel:
+            ax = fig.add_subplot(cell)
+            ax.set_title(f"{panel}: no cell compared", fontsize=8.5)
+            ax.text(0.5, 0.5, "not run", ha="center", va="center", transform=ax.transAxes)
+            ax.set_xticks([])
+            ax.set_yticks([])
+            continue
+        depth = [p for p in sel if p["quantity"].startswith("h_f")]
+        speed = [p for p in sel if p["quantity"].startswith("u_f")]
+        if depth and speed and len(depth) + len(speed) == len(sel):
+            sub = GridSpecFromSubplotSpec(1, 2, subplot_spec=cell, wspace=0.45)
+            parity_axes(fig.add_subplot(sub[0]), depth, norm, cmap, "flow depth", True)
+            parity_axes(fig.add_subplot(sub[1]), speed, norm, cmap, "flow speed", True)
+        else:
+            parity_axes(fig.add_subplot(cell), sel, norm, cmap, panel)
+    fig.suptitle("Ours against the paper's Tables 3-8 (grey: tolerance band; line: equality; "
+                 "filled: mono, open: bi)", fontsize=8.5)
+    cax = fig.add_axes([0.915, 0.15, 0.018, 0.7])
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), cax=cax).set_label(
+        "slope (°)", fontsize=8)
+    cax.tick_params(labelsize=7)
+    path = os.path.join(out, "parity.png")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return "parity.png", ""
+
+
 LADDER_COLOURS = {"reference": "k", "young": "C0", "dt": "C1", "width": "C2", "skin": "C3",
                   "sampling": "C4", "realisation": "C7", "end": "C9", "profile": "C6"}
 
@@ -301,11 +415,7 @@ def tradeoff_fig(study, out, pid):
     walls = [r["wall_time"] for r in rungs]
     ax.set_xlim(min(walls) / 1.3, max(walls) * 1.6)
     # Plain numbers at 1, 2, 5 per decade (a narrow range has no power of ten inside it).
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
-    for axis in (ax.xaxis, ax.yaxis):
-        axis.set_major_locator(LogLocator(base=10, subs=(1, 2, 5)))
-        axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
-        axis.set_minor_formatter(NullFormatter())
+    plain_log_ticks(ax)
     ax.set_xlabel("wall time (s)")
     ax.set_ylabel("max |relative error| over headline metrics (%)")
     ax.set_title(f"{study.get('case', '?')}: speed against accuracy "
@@ -326,6 +436,8 @@ def main():
     files = data.get("files", {})
     os.makedirs(args.out, exist_ok=True)
     figs = [
+        ("parity", "Ours against published, every compared cell of Tables 3-8",
+         lambda: parity_fig(data, args.out)),
         ("fig2", "Fig. 2 energy evolution, 10 mm, 35° (a free, b baffle; dotted: end values quoted in the text)", lambda: fig2(files, args.out)),
         ("fig4", "Fig. 4 force on R1, raw and smoothed, 35°", lambda: fig4(files, args.out)),
         ("fig5", "Fig. 5 peak forces vs N_Fr (open: published Tables 6/3; filled: ours)",

@@ -148,6 +148,7 @@ Inputs load_inputs(const Options& opt) {
                                            : opt.fit_file);
     // Trade study: this run's results first, then the committed copies.
     in.trade = find_tradeoffs(opt.results_dir, opt.committed_tradeoff_dir);
+    in.conditions = run_conditions(in.cases, in.trade);
     return in;
 }
 
@@ -254,6 +255,7 @@ json::Value diff_json(const Inputs& in, const Outcome& res) {
                                     {"case", r.case_name}});
     return json::Object{{"summary", summary},
                         {"summary_stats", summary_stats_json(res.stats)},
+                        {"conditions", conditions_json(in.conditions)},
                         {"rows", rows},
                         {"tradeoff", tradeoff_json(in.trade)}};
 }
@@ -267,7 +269,7 @@ Outcome run(const Options& opt) {
     summary_lines(in, res);
     fs::create_directories(opt.out_dir);
     const fs::path out(opt.out_dir), plots_dir = out / "plots";
-    const detail::PlotSet plots = detail::make_plots(opt, in, plots_dir);
+    const detail::PlotSet plots = detail::make_plots(opt, in, res, plots_dir);
     res.plots_available = plots.available;
     res.diff_json = (out / "diff.json").string();
     json::write_file(res.diff_json, diff_json(in, res));

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "conditions.hpp"
 #include "model.hpp"
 #include "report.hpp"
 #include "tradeoff.hpp"
@@ -22,6 +23,7 @@ struct Inputs {
     std::map<std::string, CaseData> cases;
     FitSummary fit;
     TradeSet trade;
+    Conditions conditions;  // from the finished cases and the trade study
 };
 
 struct Plot {
@@ -31,6 +33,7 @@ struct Plot {
 
 struct PlotSet {
     std::vector<Plot> plots;                           // the paper's figures
+    Plot parity;                                       // ours against published, first screen
     std::map<std::string, TradeFigure> trade_figures;  // by case
     std::string message;                               // non-empty: why plots are missing
     bool available = false;
@@ -53,7 +56,8 @@ std::string fmt(std::optional<double> v, const char* f = "%.4g");  // "—" for 
 std::string image_bytes(const std::string& path);
 
 // Writes plot_data.json, runs plots.py and reads its manifest (opt.plots false: none).
-PlotSet make_plots(const Options& opt, const Inputs& in, const std::filesystem::path& plots_dir);
+PlotSet make_plots(const Options& opt, const Inputs& in, const Outcome& res,
+                   const std::filesystem::path& plots_dir);
 
 std::string render_markdown(const Options& opt, const Inputs& in, const Outcome& res,
                             const PlotSet& plots);

@@ -1,6 +1,7 @@
 // The report's figures: plot_data.json (what the C++ side computes: published table points, the
 // jet model through fitting/jet_model.hpp, our summary values, the trade study), then plots.py,
 // then its manifest.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -202,9 +203,52 @@ json::Array fig15_curves() {
     return curves;
 }
 
+// The quantity families of the first screen's parity plot, one panel each, in panel order.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& parity_panels() {
+    static const std::vector<std::pair<std::string, std::vector<std::string>>> p = {
+        {"flow depth and speed", {"u_f_max", "h_f_max", "h_f_fro"}},
+        {"N_Fr and N'_Fr", {"N_Fr", "N_Fr_prime"}},
+        {"peak forces", {"F_peak"}},
+        {"run-up", {"h_r_peak"}}};
+    return p;
+}
+
+// Every compared cell of Tables 3-8 (pass or fail) with its band and what colours it.
+json::Value parity_data(const Inputs& in, const std::vector<Row>& rows) {
+    json::Array points, panels;
+    for (const auto& [panel, quantities] : parity_panels()) panels.push_back(panel);
+    for (const auto& r : rows) {
+        if (r.status != status::kPass && r.status != status::kFail) continue;
+        if (r.group.rfind("Table ", 0) != 0 || !r.ours || !r.published) continue;
+        const std::string base = r.quantity.substr(0, r.quantity.find(' '));
+        std::string panel;
+        for (const auto& [p, qs] : parity_panels())
+            if (std::find(qs.begin(), qs.end(), base) != qs.end()) panel = p;
+        const auto spec = parse_case(r.case_name);
+        if (panel.empty() || !spec) continue;
+        const Tolerance tol = find_tolerance(in.tolerances, r.source, base);
+        points.push_back(json::Object{
+            {"panel", panel},
+            {"table", r.source},
+            {"quantity", r.quantity},
+            {"unit", r.unit},
+            {"case", r.case_name},
+            {"family", spec->family},
+            {"slope", spec->slope_deg},
+            {"d", spec->family == "mono" ? json::Value(spec->diameter_mm) : json::Value(nullptr)},
+            {"psd", spec->psd},
+            {"published", *r.published},
+            {"ours", *r.ours},
+            {"status", r.status},
+            {"rel", tol.relative >= 0 ? json::Value(tol.relative) : json::Value(nullptr)},
+            {"abs", tol.absolute >= 0 ? json::Value(tol.absolute) : json::Value(nullptr)}});
+    }
+    return json::Object{{"panels", panels}, {"points", points}};
+}
+
 // Data for the figures that need the model or the published tables; plots.py draws them and
 // reads the time series from the HDF5 files it is given.
-json::Value plot_data(const Inputs& in) {
+json::Value plot_data(const Inputs& in, const std::vector<Row>& rows) {
     json::Object pd, files;
     for (const auto& [n, c] : in.cases)
         if (c.ok()) files[n] = fs::absolute(c.path).string();
@@ -223,11 +267,13 @@ json::Value plot_data(const Inputs& in) {
     pd["have_fit"] = in.fit.ours.has_value();
     pd["fit_source"] = in.fit.source;
     pd["tradeoff"] = tradeoff_plot_data(in.trade);
+    pd["parity"] = parity_data(in, rows);
     return pd;
 }
 
-// plots.py names a case's Pareto plot tradeoff-<case>.
+// plots.py names a case's Pareto plot tradeoff-<case>, the first screen's plot parity.
 constexpr const char* kTradePlotPrefix = "tradeoff-";
+constexpr const char* kParityPlot = "parity";
 
 // The manifest plots.py wrote: the paper's figures, and the Pareto plots by case.
 void read_manifest(const fs::path& plots_dir, PlotSet& set) {
@@ -241,6 +287,10 @@ void read_manifest(const fs::path& plots_dir, PlotSet& set) {
         pl.ok = !pl.file.empty() && fs::exists(plots_dir / pl.file) &&
                 read_bytes((plots_dir / pl.file).string()).rfind("\x89PNG", 0) == 0;
         if (!pl.ok && pl.reason.empty()) pl.reason = "image not written";
+        if (pl.id == kParityPlot) {
+            set.parity = pl;
+            continue;
+        }
         if (pl.id.rfind(kTradePlotPrefix, 0) == 0) {
             // Drawn in the trade-study section, not among the paper's figures.
             TradeFigure& tf = set.trade_figures[pl.id.substr(std::string(kTradePlotPrefix).size())];
@@ -258,8 +308,11 @@ void read_manifest(const fs::path& plots_dir, PlotSet& set) {
 
 std::string image_bytes(const std::string& path) { return read_bytes(path); }
 
-PlotSet make_plots(const Options& opt, const Inputs& in, const fs::path& plots_dir) {
+PlotSet make_plots(const Options& opt, const Inputs& in, const Outcome& res,
+                   const fs::path& plots_dir) {
     PlotSet set;
+    set.parity.id = kParityPlot;
+    set.parity.reason = "not drawn";
     if (!opt.plots) {
         set.message = "plots not requested";
         return set;
@@ -269,7 +322,7 @@ PlotSet make_plots(const Options& opt, const Inputs& in, const fs::path& plots_d
         if (e.path().extension() == ".png" || e.path().filename() == "manifest.json")
             fs::remove(e.path());
     const std::string data_path = (plots_dir / "plot_data.json").string();
-    json::write_file(data_path, plot_data(in));
+    json::write_file(data_path, plot_data(in, res.rows));
     const std::string py = python_interpreter(opt), script = plots_script(opt);
     const std::string log = (plots_dir / "plots.log").string();
     const std::string probe =

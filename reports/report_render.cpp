@@ -78,7 +78,17 @@ void md_groups(const Outcome& res, std::ostringstream& md) {
 // ---- HTML -----------------------------------------------------------------------------------
 
 const char* kStyle =
-    "body{font-family:sans-serif;margin:2em;max-width:1200px}"
+    "body{font-family:sans-serif;margin:0.6em 1em;max-width:1380px}"
+    "h1{font-size:1.45em;margin:0.2em 0}"
+    "#first-screen{display:flex;gap:14px;align-items:flex-start}"
+    "#parity{flex:0 0 auto;margin:0}#parity img{width:702px;max-width:702px}"
+    "#parity .placeholder{width:680px;height:200px;border:1px dashed #aaa;padding:10px}"
+    "#glance{flex:1 1 auto;min-width:0;font-size:88%}#glance p{margin:0.3em 0}"
+    "#table-summary{margin:0.3em 0;font-size:95%}#table-summary td,#table-summary th"
+    "{padding:1px 5px}#table-summary .band{font-size:85%;color:#555}"
+    "#table-summary td.num{text-align:right}#table-summary td{white-space:nowrap}"
+    "#conditions{margin:0.3em 0;padding-left:1.2em}#conditions li{margin:0.15em 0}"
+    ".disagree{color:#a00}"
     "table{border-collapse:collapse;margin:1em 0;font-size:90%}"
     "td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
     ".profile{background:#fff3c4}.profile td:first-child{border-left:4px solid #c98f00;"
@@ -91,6 +101,78 @@ const char* kStyle =
     "border-radius:3px;padding:0 3px;margin-left:4px}.badge.ref{background:#555}"
     ".small{font-size:85%;color:#555}.scroll{overflow-x:auto;max-width:100%}"
     "img{max-width:100%;border:1px solid #ddd}figure{margin:1em 0}";
+
+// The parity plot, or why it is missing.
+void html_parity(const PlotSet& plots, const std::filesystem::path& plots_dir,
+                 std::ostringstream& h) {
+    h << "<figure id=\"parity\">";
+    if (plots.parity.ok)
+        h << "<img alt=\"" << esc(plots.parity.title) << "\" src=\"data:image/png;base64,"
+          << base64(image_bytes((plots_dir / plots.parity.file).string())) << "\">";
+    else
+        h << "<p class=\"placeholder\">Parity plot (ours against published, every compared "
+             "table cell) omitted — "
+          << esc(plots.message.empty() ? plots.parity.reason : plots.message) << "</p>";
+    h << "</figure>\n";
+}
+
+// "±6 % rel or ±0.005 abs" -> "±6 % / ±0.005": the band in a narrow cell.
+std::string short_band(std::string b) {
+    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+             {" rel", ""}, {" abs", ""}, {" or ", " / "}})
+        for (size_t at = b.find(from); at != std::string::npos; at = b.find(from, at + to.size()))
+            b.replace(at, from.size(), to);
+    return b;
+}
+
+// "+1.4 … +8.2 %": the IQR's ends with one unit.
+std::string iqr_text(const ErrorStats& s) {
+    if (!s.median) return "—";
+    std::string lo = percent(s.q1);
+    if (lo.size() > 2 && lo.compare(lo.size() - 2, 2, " %") == 0) lo.resize(lo.size() - 2);
+    return lo + " … " + percent(s.q3);
+}
+
+// Per table and quantity: cells within the band, median and IQR of the signed relative error.
+void html_stats_table(const Outcome& res, std::ostringstream& h) {
+    h << "<table id=\"table-summary\"><tr><th>table</th><th>quantity</th><th>within band</th>"
+      << "<th>band</th><th>median error</th><th>IQR of the error</th></tr>\n";
+    for (size_t i = 0; i < res.stats.size(); ++i) {
+        const ErrorStats& s = res.stats[i];
+        size_t span = 1;
+        while (i + span < res.stats.size() && res.stats[i + span].group == s.group) ++span;
+        const bool first = i == 0 || res.stats[i - 1].group != s.group;
+        h << "<tr>";
+        if (first)
+            h << "<td rowspan=\"" << span << "\"><a href=\"#" << anchor(s.group) << "\">"
+              << esc(s.group) << "</a></td>";
+        h << "<td>" << esc(s.quantity) << "</td><td class=\"num\">"
+          << (s.compared ? std::to_string(s.within) + " of " + std::to_string(s.compared)
+                         : std::string("none"))
+          << (s.compared < s.cells
+                  ? " <span class=\"band\">(" + std::to_string(s.cells) + " cells)</span>"
+                  : std::string())
+          << "</td><td class=\"band\">" << esc(short_band(s.band)) << "</td><td class=\"num\">"
+          << percent(s.median) << "</td><td class=\"num\">" << esc(iqr_text(s)) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+}
+
+// What a reader sees without scrolling: the parity plot, the per-table errors, the conditions.
+void html_first_screen(const Inputs& in, const Outcome& res, const PlotSet& plots,
+                       const std::filesystem::path& plots_dir, std::ostringstream& h) {
+    h << "<div id=\"first-screen\">\n";
+    html_parity(plots, plots_dir, h);
+    h << "<div id=\"glance\">\n<p id=\"overall\"><b>"
+      << esc(counts_line("Overall (our simulations against the paper)", res.overall))
+      << "</b></p>\n<p class=\"small\">" << esc(kStatsIntro) << "</p>\n";
+    html_stats_table(res, h);
+    h << "<ul id=\"conditions\">";
+    for (const auto& l : in.conditions.lines())
+        h << "<li" << (l.disagree ? " class=\"disagree\"" : "") << "><b>" << esc(l.label)
+          << "</b>: " << esc(l.text) << "</li>";
+    h << "</ul>\n</div>\n</div>\n";
+}
 
 void html_summary(const Outcome& res, std::ostringstream& h) {
     h << "<h2>Summary</h2>\n<ul id=\"summary\">\n";
@@ -120,6 +202,13 @@ void html_summary(const Outcome& res, std::ostringstream& h) {
     for (const auto& [s, what] : status_legend())
         h << "<li><b>" << esc(s) << "</b>: " << esc(what) << "</li>";
     h << "</ul>\n";
+}
+
+// Results of the older format record their choices as one text: shown here in full.
+void html_choices_prose(const Inputs& in, std::ostringstream& h) {
+    for (const auto& [text, cases] : in.conditions.choices_prose.by_value)
+        h << "<p class=\"small\"><b>Choices as recorded</b> (" << cases.size()
+          << " case(s)): " << esc(text) << "</p>\n";
 }
 
 void html_fit(const FitSummary& fit, std::ostringstream& h) {
@@ -193,10 +282,18 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
                             const PlotSet& plots) {
     std::ostringstream md;
     md << "# bafflebench — comparison with Zhang & Huang\n\n" << header_note(opt, in) << "\n\n";
+    if (plots.parity.ok)
+        md << "![" << plots.parity.title << "](plots/" << plots.parity.file << ")\n\n";
     md << "Statuses:\n\n";
     for (const auto& [s, what] : status_legend()) md << "- `" << s << "`: " << what << "\n";
     md << "\n## Summary\n\n";
     for (const auto& l : res.summary_lines) md << "- " << l << "\n";
+    md << "\nRun conditions:\n\n";
+    for (const auto& l : in.conditions.lines())
+        md << "- " << l.label << ": " << md_cell(l.text) << (l.disagree ? " **(differs)**" : "")
+           << "\n";
+    for (const auto& [text, cases] : in.conditions.choices_prose.by_value)
+        md << "- Choices as recorded (" << cases.size() << " case(s)): " << md_cell(text) << "\n";
     md_stats(res, md);
     md << "\n## Speed against accuracy\n\n"
        << tradeoff_markdown(in.trade, plots.trade_figures, plots.message);
@@ -221,8 +318,10 @@ std::string render_html(const Options& opt, const Inputs& in, const Outcome& res
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
       << "<title>bafflebench comparison report</title><style>" << kStyle
       << "</style></head><body>\n<h1>bafflebench — comparison with Zhang &amp; Huang</h1>\n"
-      << "<p>" << esc(header_note(opt, in)) << "</p>\n";
+      << "<p class=\"small\">" << esc(header_note(opt, in)) << "</p>\n";
+    html_first_screen(in, res, plots, plots_dir, h);
     html_summary(res, h);
+    html_choices_prose(in, h);
     h << "<h2 id=\"speed-against-accuracy\">Speed against accuracy</h2>\n"
       << tradeoff_html(in.trade, plots.trade_figures, plots.message);
     html_fit(in.fit, h);

@@ -2,9 +2,11 @@
 // the signed relative error (summary_stats), checked on hand-computed values.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
+#include <cmath>
+#include <cstdio>
 
+#include "chromium.hpp"
+#include "conditions.hpp"
 #include "fixture.hpp"
 #include "io/json.hpp"
 #include "reference_tables.hpp"
@@ -14,13 +16,6 @@
 namespace {
 
 using bbtest::fs::path;
-
-std::string slurp(const path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 TEST(SummaryStats, QuantileInterpolatesBetweenOrderStatistics) {
     // Four values given unsorted; sorted 1, 2, 4, 8. Type 7: h = 3p.
@@ -116,10 +111,159 @@ TEST(SummaryStats, DiffJsonCarriesTheStatsOfEveryTable) {
             EXPECT_TRUE(s.at("median").is_null());
         }
     // The same line in report.md.
-    const std::string md = slurp(out.report_md);
+    const std::string md = bbtest::slurp(out.report_md);
     EXPECT_NE(md.find("| Table 6 | F_peak R1 | 3 of 5 within ±10 % rel (30 cells) | +5.0 % | "
                       "0 % … +12.0 % |"),
               std::string::npos);
+}
+
+bb::report::CaseData finished(const std::string& name, const std::string& fidelity, double interval,
+                              const std::string& choices) {
+    bb::report::CaseData c;
+    c.name = name;
+    c.state = "ok";
+    c.root_strings["fidelity"] = fidelity;
+    c.root_numbers["sample_interval"] = interval;
+    if (!choices.empty()) c.root_strings["choices"] = choices;
+    return c;
+}
+
+// The conditions say what every finished case agrees on, and who holds what where they differ.
+TEST(FirstScreen, ConditionsSayWhenCasesDisagree) {
+    std::map<std::string, bb::report::CaseData> cases;
+    const std::string staggered = R"({"gate": "at once", "r2": {"arrangement": "staggered"}})";
+    cases["a"] = finished("a", "quick", 1e-3, staggered);
+    cases["b"] = finished("b", "quick", 1e-3, staggered);
+    cases["c"] = finished("c", "fast", 2e-3,
+                          R"({"gate": "lifted at 1 m/s", "r2": {"arrangement": "staggered"}})");
+    cases["d"] = finished("d", "quick", 1e-3, "");
+    cases["e"] = finished("e", "paper", 5e-4, staggered);
+    cases["e"].state = "partial";  // not finished: not counted
+    const auto c = bb::report::run_conditions(cases, bb::report::TradeSet{});
+    EXPECT_EQ(c.finished, 4);
+    EXPECT_EQ(c.fidelity.text(), "cases disagree: fast (1 case: c); quick (3 cases: a, b, d)");
+    EXPECT_EQ(c.sample_interval.text(),
+              "cases disagree: 1 ms (3 cases: a, b, d); 2 ms (1 case: c)");
+    ASSERT_EQ(c.choices.size(), 2u);
+    EXPECT_FALSE(c.choices.at("gate").agree());
+    EXPECT_EQ(c.choices.at("r2.arrangement").text(),
+              "staggered (3 cases); not recorded by 1 case (d)");
+    const auto lines = c.lines();
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_EQ(lines[0].label, "Fidelity");
+    EXPECT_TRUE(lines[0].disagree);
+    EXPECT_EQ(lines[1].text,
+              "sampled every cases disagree: 1 ms (3 cases: a, b, d); 2 ms (1 case: c)");
+    EXPECT_EQ(lines[2].label, "Choices that differ");
+    EXPECT_EQ(lines[2].text,
+              "gate: cases disagree: at once (2 cases: a, b); lifted at 1 m/s (1 case: c); not "
+              "recorded by 1 case (d); r2.arrangement: staggered (3 cases); not recorded by 1 "
+              "case (d)");
+    // All agree: one line, every choice with its value.
+    cases.erase("c"), cases.erase("d");
+    const auto same = bb::report::run_conditions(cases, bb::report::TradeSet{}).lines();
+    ASSERT_EQ(same.size(), 3u);
+    EXPECT_EQ(same[0].text, "quick (2 cases) — quick: not yet measured");
+    EXPECT_EQ(same[1].text, "sampled every 1 ms (2 cases)");
+    EXPECT_EQ(same[2].text, "gate: at once · r2.arrangement: staggered (every case)");
+    EXPECT_FALSE(same[2].disagree);
+    // Choices written as one text (the older results format) are kept whole.
+    cases["a"].root_strings["choices"] = "M1: x in [x_R1 - 4 delta, x_R1) ...";
+    const auto prose = bb::report::run_conditions(cases, bb::report::TradeSet{});
+    EXPECT_EQ(prose.choices_prose.by_value.size(), 1u);
+    const auto pl = prose.lines();
+    ASSERT_EQ(pl.size(), 4u);
+    EXPECT_EQ(pl[2].label, "Choices that differ");  // b records them, a does not (as JSON)
+    EXPECT_EQ(pl[3].text,
+              "1 case records its choices as one text (older results format), shown under "
+              "Summary");
+    EXPECT_TRUE(pl[3].disagree);
+}
+
+// Every cell of Tables 3-8 run, at published x a factor between 0.85 and 1.25 (forces 20 %
+// high): a full page, the worst case for the first screen.
+void write_full_results(const path& ref, const path& res) {
+    std::map<std::string, std::map<std::string, double>> cases;
+    int i = 0;
+    for (const auto& r : bb::ref::load_all(ref.string())) {
+        if (r.source < "Table 3") continue;
+        bb::report::CaseSpec s{r.family, r.diameter_mm, r.psd, r.slope_deg, "free"};
+        std::string key = r.quantity;
+        if (r.quantity == "F_peak" || r.quantity == "h_r_peak") {
+            s.variant = "baffle";
+            key = r.quantity == "F_peak" ? "F_" + r.row + "_peak" : "runup_" + r.row + "_max";
+        }
+        const double bias = r.quantity == "F_peak" ? 1.2 : 1.0;
+        cases[s.name()][key] = r.value * bias * (1.0 + 0.05 * std::sin(++i));
+    }
+    bbtest::fs::create_directories(res);
+    for (const auto& [name, summary] : cases) bbtest::write_case(res, name, summary);
+}
+
+// The geometry the page reports of itself once rendered: window size, the whole page's width,
+// and the box of each element named, with the parity image's decoded width.
+const char* kProbe = R"(<script>window.addEventListener('load', function () {
+  var box = function (id) { var e = document.getElementById(id); if (!e) return null;
+    var r = e.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; };
+  var img = document.querySelector('#parity img');
+  var g = {w: window.innerWidth, h: window.innerHeight,
+           page_w: document.documentElement.scrollWidth, parity: box('parity'),
+           table: box('table-summary'), conditions: box('conditions'), overall: box('overall'),
+           img_natural_w: img ? img.naturalWidth : 0, img: img ? box('parity') : null};
+  var p = document.createElement('pre'); p.id = 'geometry'; p.textContent = JSON.stringify(g);
+  document.body.appendChild(p); });</script>)";
+
+// A 1400 x 900 window shows, without scrolling, the parity plot (decoded), the per-table error
+// summary and the run conditions; nothing on the page is wider than the window.
+TEST(FirstScreen, ParityPlotAndPerTableSummaryFitA1400x900Window) {
+    if (!bbtest::chromium_available()) GTEST_SKIP() << "/usr/bin/chromium absent";
+    if (!bbtest::plotting_available()) GTEST_SKIP() << "python3 with matplotlib + h5py absent";
+    const path root = bbtest::fresh_dir("first_screen");
+    const path ref = bbtest::make_reference(root), res = root / "results";
+    write_full_results(ref, res);
+    bb::report::Options o;
+    o.results_dir = res.string();
+    o.out_dir = (root / "out").string();
+    o.reference_dir = ref.string();  // the committed trade files: the long measured lines
+    const auto out = bb::report::run(o);
+    ASSERT_TRUE(out.plots_available);
+    std::string html = bbtest::slurp(out.index_html);
+    ASSERT_NE(html.find("</body>"), std::string::npos);
+    html.insert(html.find("</body>"), kProbe);
+    const path probe = root / "probe.html", dom = root / "dom.html", shot = root / "shot.png";
+    bbtest::write_text(probe, html);
+    ASSERT_TRUE(bbtest::chromium(probe, root / "profile", "--dump-dom", dom));
+    const std::string d = bbtest::slurp(dom);
+    const size_t at = d.find("<pre id=\"geometry\">");
+    ASSERT_NE(at, std::string::npos) << "the probe did not run";
+    const size_t from = d.find('>', at) + 1;
+    const auto g = bb::json::parse(d.substr(from, d.find("</pre>", from) - from));
+    const double w = g.at("w").number(), h = g.at("h").number();
+    EXPECT_EQ(w, 1400);
+    // The window's inner height: 900 less the browser's own bars, as a reader's window has.
+    EXPECT_GT(h, 600);
+    EXPECT_LE(g.at("page_w").number(), w) << "something on the page is wider than the window";
+    EXPECT_GT(g.at("img_natural_w").number(), 0) << "parity plot missing or not decoded";
+    for (const char* id : {"parity", "table", "conditions", "overall"}) {
+        ASSERT_TRUE(g.at(id).is_array()) << id << " not on the page";
+        const auto& b = g.at(id).array();
+        EXPECT_GE(b[0].number(), 0) << id;
+        EXPECT_GE(b[1].number(), 0) << id;
+        EXPECT_LE(b[2].number(), w) << id << " right edge past the window";
+        EXPECT_LE(b[3].number(), h) << id << " bottom below the first screen";
+    }
+    // The screenshot a reader would take is of that window.
+    ASSERT_TRUE(bbtest::chromium(out.index_html, root / "profile", "--screenshot=" + shot.string(),
+                                 root / "shot.log"));
+    const std::string png = bbtest::slurp(shot);
+    ASSERT_GT(png.size(), 24u);
+    auto be32 = [&](size_t k) {
+        return (unsigned char)png[k] << 24 | (unsigned char)png[k + 1] << 16 |
+               (unsigned char)png[k + 2] << 8 | (unsigned char)png[k + 3];
+    };
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    EXPECT_EQ(be32(16), 1400u);  // IHDR width
+    EXPECT_EQ(be32(20), 900u);   // IHDR height
 }
 
 }  // namespace

@@ -8,17 +8,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "chromium.hpp"
 #include "fixture.hpp"
 #include "report.hpp"
 
 namespace {
-
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 std::string unbase64(const std::string& s) {
     std::string out;
@@ -47,17 +41,9 @@ std::string unbase64(const std::string& s) {
     return out;
 }
 
-bool plotting_available() {
-    const char* env = std::getenv("BB_PYTHON");
-    std::string py = env && *env                                   ? env
-                     : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
-                                                                   : "python3";
-    return std::system(("'" + py + "' -c 'import matplotlib, h5py' >/dev/null 2>&1").c_str()) == 0;
-}
-
 TEST(ReportHtml, RendersInHeadlessChromiumWithEmbeddedPngs) {
-    if (!std::filesystem::exists("/usr/bin/chromium")) GTEST_SKIP() << "/usr/bin/chromium absent";
-    if (!plotting_available()) GTEST_SKIP() << "python3 with matplotlib + h5py absent";
+    if (!bbtest::chromium_available()) GTEST_SKIP() << "/usr/bin/chromium absent";
+    if (!bbtest::plotting_available()) GTEST_SKIP() << "python3 with matplotlib + h5py absent";
     auto root = bbtest::fresh_dir("html");
     auto ref = bbtest::make_reference(root);
     bbtest::make_results(root / "results", true);
@@ -74,22 +60,14 @@ TEST(ReportHtml, RendersInHeadlessChromiumWithEmbeddedPngs) {
     const auto outcome = bb::report::run(o);
     ASSERT_TRUE(outcome.plots_available);
 
-    const std::string html = slurp(outcome.index_html);
+    const std::string html = bbtest::slurp(outcome.index_html);
     EXPECT_NE(html.find("Eq. 19 (Psi_e)"), std::string::npos) << "fit section missing";
     EXPECT_EQ(html.find("src=\"plots/"), std::string::npos) << "images must be embedded";
 
-    auto profile = root / "chromium-profile";
-    std::filesystem::create_directories(profile);
     const auto dom_path = root / "dom.html";
-    const std::string cmd =
-        "timeout 60 /usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic "
-        "--no-first-run --disable-background-networking --disable-component-update "
-        "--disable-sync --user-data-dir='" +
-        profile.string() + "' --dump-dom 'file://" +
-        std::filesystem::absolute(outcome.index_html).string() + "' > '" + dom_path.string() +
-        "' 2>/dev/null";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
-    const std::string dom = slurp(dom_path);
+    ASSERT_TRUE(
+        bbtest::chromium(outcome.index_html, root / "chromium-profile", "--dump-dom", dom_path));
+    const std::string dom = bbtest::slurp(dom_path);
     ASSERT_NE(dom.find("id=\"summary\""), std::string::npos) << "DOM not rendered";
 
     // Plain string scanning: std::regex recurses per character and overflows on base64.
@@ -110,8 +88,9 @@ TEST(ReportHtml, RendersInHeadlessChromiumWithEmbeddedPngs) {
         ASSERT_GT(bytes.size(), 8u);
         EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
     }
-    // The fixture has data for all eight figures (2, 4, 5, 6, 8, 13, 15, 16) and one trade study.
-    EXPECT_EQ(images, 9);
+    // The fixture has data for the parity plot, all eight figures (2, 4, 5, 6, 8, 13, 15, 16)
+    // and one trade study.
+    EXPECT_EQ(images, 10);
     // The Pareto plot sits in the trade-study section, after the case's table.
     const size_t pareto = dom.find("<img alt=\"Pareto plot, mono-d10-a35-baffle");
     ASSERT_NE(pareto, std::string::npos);
