@@ -2,6 +2,7 @@
 #   make quick       the reduced study (installs dependencies first if missing)
 #   make test        build and run the fast tests (installs dependencies first if missing)
 #   make reproduce   the full 96-case study (FIDELITY=paper JOBS=1 by default)
+#   make plan        what `make reproduce` would run, in what order, and its estimate (runs nothing)
 #   make bench       engine speed on the standard dense chute
 #   make deps        install the Debian packages we need (as root)
 BUILD    ?= build
@@ -11,7 +12,7 @@ RESULTS  ?= results
 NPROC    := $(shell nproc 2>/dev/null || echo 2)
 BIN      := $(BUILD)/experiments/bafflebench
 
-.PHONY: all deps build test test-heavy quick reproduce bench format clean
+.PHONY: all deps build test test-heavy quick reproduce plan bench format clean
 
 all: build
 
@@ -31,9 +32,10 @@ test-heavy: build
 	ctest --test-dir $(BUILD) --output-on-failure -L heavy
 
 # The reduced set (10 mm and PSD3 at 35 deg, free and baffle) at the quick fidelity, two cases
-# at a time on one thread each.
+# at a time on one thread each (one at a time on a single core: a sweep never oversubscribes).
+QUICK_JOBS := $(shell [ $(NPROC) -ge 2 ] && echo 2 || echo 1)
 quick: build
-	$(BIN) sweep --set quick --fidelity quick --jobs 2 --threads-per-job 1 --out $(RESULTS)
+	$(BIN) sweep --set quick --fidelity quick --jobs $(QUICK_JOBS) --threads-per-job 1 --out $(RESULTS)
 	$(BIN) fit --source results --results $(RESULTS) --json $(RESULTS)/fit.json
 	$(BIN) report --results $(RESULTS) --out reports/out
 
@@ -48,6 +50,9 @@ else
 	$(BIN) fit --source results --results $(RESULTS) --json $(RESULTS)/fit.json
 	$(BIN) report --results $(RESULTS) --out reports/out
 endif
+
+plan: build
+	$(BIN) sweep --set full --fidelity $(FIDELITY) --jobs $(JOBS) --out $(RESULTS) --dry-run
 
 bench: build
 	$(BIN) bench --threads 1
