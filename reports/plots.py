@@ -126,6 +126,88 @@ def fig5(data, out):
     return save(fig, out, "fig5"), ""
 
 
+def fig3(data, out):
+    """Fig. 3: per mono pair, a the baffle-minus-free E_d^{p-p} increase and E_d^{p-f} decrease,
+    b the peak of E_d^{p-b}, all /E_0, against the free flow's N_Fr; the claims' bands shaded."""
+    pts = data.get("fig3", [])
+    if not pts:
+        return None, "no finished mono baffle + free pair with the energy ledger"
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    bands = data.get("fig3_bands", [])
+    for ax, keys in [(axes[0], [("pp_increase", "E_d^{p-p} increase", "o"),
+                                ("pf_decrease", "E_d^{p-f} decrease", "s")]),
+                     (axes[1], [("pb_peak", "E_d^{p-b} peak", "^")])]:
+        for b in bands:
+            if b["panel"] in [k for k, _, _ in keys]:
+                ax.axhspan(b["lower"], b["upper"], color="0.88", zorder=0)
+                ax.text(0.99, b["upper"], b["id"], fontsize=6, ha="right", va="bottom",
+                        transform=ax.get_yaxis_transform(), color="0.4")
+        for key, label, marker in keys:
+            for d in MARKERS:
+                sel = [p for p in pts if p.get("d") == d and key in p]
+                if sel:
+                    ax.plot([p["N_Fr"] for p in sel], [p[key] for p in sel], ls="",
+                            marker=marker, mfc="none" if key == "pf_decrease" else None,
+                            label=f"{label}, {d:g} mm")
+        ax.set_xlabel("N_Fr (free flow)")
+        ax.set_ylabel("/ E_0")
+        ax.legend(fontsize=6, ncol=2)
+    axes[0].set_title("a  baffle minus free (grey: the claimed 5-40 % range)", fontsize=9)
+    axes[1].set_title("b  peak E_d^{p-b} / E_0 (grey: the claimed 0.5-2.5 %)", fontsize=9)
+    return save(fig, out, "fig3"), ""
+
+
+def fig7(files, data, out):
+    """Fig. 7: bidisperse peak forces against N_Fr, bounded by the 8 and 16 mm flows (a R1, b R2),
+    and the raw force histories of PSD1-6 at one slope (c R1, d R2)."""
+    pts = data.get("fig7", [])
+    bi = [p for p in pts if p["family"] == "bi" and p["who"] == "ours"]
+    slopes = sorted({p["slope"] for p in bi}, key=lambda a: (a != 35, a))
+    if not bi:
+        return None, "no finished bidisperse baffle + free pair"
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    cmap = plt.get_cmap("viridis")
+    for ax, row in zip(axes[0], ["R1", "R2"]):
+        for d, ls in [(8, "--"), (16, "-")]:
+            for who, c in [("published", "0.5"), ("ours", "k")]:
+                sel = sorted([p for p in pts if p.get("d") == d and p["who"] == who
+                              and p["row"] == row], key=lambda p: p["N_Fr"])
+                if sel:
+                    ax.plot([p["N_Fr"] for p in sel], [p["F"] for p in sel], ls=ls, c=c,
+                            lw=0.8, label=f"{d} mm, {who}")
+        for k in range(1, 7):
+            psd = f"PSD{k}"
+            for who, fill in [("published", False), ("ours", True)]:
+                sel = [p for p in pts if p["psd"] == psd and p["who"] == who
+                       and p["row"] == row]
+                if sel:
+                    colour = cmap((k - 1) / 5)
+                    ax.plot([p["N_Fr"] for p in sel], [p["F"] for p in sel], ls="", marker="o",
+                            c=colour, mfc=colour if fill else "none",
+                            label=psd if who == "ours" else None)
+        ax.set_title(f"{'a' if row == 'R1' else 'b'}  smoothed peak on {row} "
+                     "(open: Table 8; filled: ours; lines: 8 and 16 mm)", fontsize=8)
+        ax.set_xlabel("N_Fr")
+        ax.set_ylabel("F_peak (N)")
+        ax.legend(fontsize=6, ncol=2)
+    slope = slopes[0]
+    for ax, row in zip(axes[1], ["R1", "R2"]):
+        drawn = False
+        for k in range(1, 7):
+            f = open_case(files, f"bi-psd{k}-a{slope:g}-baffle")
+            y = series(f, f"force/{row}_total")
+            if y is not None:
+                ax.plot(series(f, "t"), y, lw=0.5, c=cmap((k - 1) / 5), label=f"PSD{k}")
+                drawn = True
+        if not drawn:
+            ax.text(0.5, 0.5, "no force series", ha="center", transform=ax.transAxes)
+        ax.set_title(f"{'c' if row == 'R1' else 'd'}  raw force on {row}, {slope:g}°", fontsize=8)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("F (N)")
+        ax.legend(fontsize=6, ncol=3)
+    return save(fig, out, "fig7"), ""
+
+
 def fig6(files, out):
     cases = ["mono-d7-a25-baffle", "mono-d7-a45-baffle", "mono-d16-a25-baffle",
              "mono-d16-a45-baffle"]
@@ -439,10 +521,14 @@ def main():
         ("parity", "Ours against published, every compared cell of Tables 3-8",
          lambda: parity_fig(data, args.out)),
         ("fig2", "Fig. 2 energy evolution, 10 mm, 35° (a free, b baffle; dotted: end values quoted in the text)", lambda: fig2(files, args.out)),
+        ("fig3", "Fig. 3 energy dissipation, baffle against free flow, across N_Fr (a E_d^{p-p}, "
+         "E_d^{p-f}; b E_d^{p-b})", lambda: fig3(data, args.out)),
         ("fig4", "Fig. 4 force on R1, raw and smoothed, 35°", lambda: fig4(files, args.out)),
         ("fig5", "Fig. 5 peak forces vs N_Fr (open: published Tables 6/3; filled: ours)",
          lambda: fig5(data, args.out)),
         ("fig6", "Fig. 6 static/dynamic split on R1", lambda: fig6(files, args.out)),
+        ("fig7", "Fig. 7 bidisperse forces on R1 and R2 (peaks against N_Fr between the 8 and "
+         "16 mm flows; raw histories)", lambda: fig7(files, data, args.out)),
         ("fig8", "Fig. 8 species split on R1 (bi, 45°)", lambda: fig8(files, args.out)),
         ("fig13", "Fig. 13 model verification (a run-up, b alpha_dyn)", lambda: fig13(data, args.out)),
         ("fig15", "Fig. 15 bidisperse flows vs model (8, 12, 16 mm)", lambda: fig15(data, args.out)),

@@ -10,6 +10,7 @@
 #include "io/json.hpp"
 #include "reference_tables.hpp"
 #include "report_internal.hpp"
+#include "text.hpp"
 
 #ifndef BB_REPORTS_DIR
 #define BB_REPORTS_DIR "reports"
@@ -76,7 +77,7 @@ struct Published {
 };
 
 struct Figures {
-    json::Array fig5, fig13a, fig13b, fig15, fig16;
+    json::Array fig3, fig5, fig7, fig13a, fig13b, fig15, fig16;
 };
 
 std::optional<double> summary_of(const Inputs& in, const std::string& n, const char* k) {
@@ -108,12 +109,14 @@ void add_point(const Inputs& in, const json::Object& base, const std::string& wh
     into.push_back(o);
 }
 
-// Fig. 5: R1 and R2 peaks against N_Fr, published (Tables 3, 6) and ours.
-void add_fig5(const Inputs& in, const Published& pub, const CaseSpec& s, const json::Object& base,
-              json::Array& fig5) {
-    const auto pn = pub.at("Table 3", "N_Fr", s);
+// Figs. 5 and 7: R1 and R2 peaks against N_Fr, published (mono: Tables 3, 6; bi: Tables 5, 8)
+// and ours.
+void add_force_points(const Inputs& in, const Published& pub, const CaseSpec& s,
+                      const json::Object& base, json::Array& into) {
+    const bool mono = s.family == "mono";
+    const auto pn = pub.at(mono ? "Table 3" : "Table 5", "N_Fr", s);
     for (const char* r : {"R1", "R2"}) {
-        const auto pf = pub.at("Table 6", "F_peak", s, r);
+        const auto pf = pub.at(mono ? "Table 6" : "Table 8", "F_peak", s, r);
         const auto on = summary_of(in, s.stem() + "-free", "N_Fr");
         const auto of =
             summary_of(in, s.name(), r == std::string("R1") ? "F_R1_peak" : "F_R2_peak");
@@ -125,9 +128,44 @@ void add_fig5(const Inputs& in, const Published& pub, const CaseSpec& s, const j
                 o["row"] = r;
                 o["N_Fr"] = *n;
                 o["F"] = *f;
-                fig5.push_back(o);
+                into.push_back(o);
             }
     }
+}
+
+// Fig. 3: per mono pair, the baffle-minus-free energy differences and the E_d^{p-b} peak (the
+// claims' metrics) against the free flow's N_Fr.
+void add_fig3(const Inputs& in, const CaseSpec& s, const json::Object& base, json::Array& fig3) {
+    const auto n = summary_of(in, s.stem() + "-free", "N_Fr");
+    if (!n) return;
+    json::Object o = base;
+    o["N_Fr"] = *n;
+    bool any = false;
+    for (const auto& [key, metric] : {std::pair{"pp_increase", "dE_d_pp_baffle_minus_free"},
+                                      std::pair{"pf_decrease", "dE_d_pf_free_minus_baffle"},
+                                      std::pair{"pb_peak", "E_d_pb_peak_frac"}})
+        if (auto v = case_metric(metric, s.name(), in.cases)) {
+            o[key] = *v;
+            any = true;
+        }
+    if (any) fig3.push_back(o);
+}
+
+// The bands Fig. 3's claims state (claims.csv lower/upper), drawn behind the points.
+json::Array fig3_bands(const Inputs& in) {
+    json::Array out;
+    for (const auto& c : in.claims) {
+        const std::string metric = text::field(c, "metric");
+        const char* panel = metric == "energy_Ed_pp_increase"    ? "pp_increase"
+                            : metric == "energy_Ed_pb_peak_frac" ? "pb_peak"
+                                                                 : nullptr;
+        const auto lo = text::parse_num(text::field(c, "lower"));
+        const auto hi = text::parse_num(text::field(c, "upper"));
+        if (!panel || !lo || !hi) continue;
+        out.push_back(json::Object{
+            {"panel", panel}, {"id", text::field(c, "id")}, {"lower", *lo}, {"upper", *hi}});
+    }
+    return out;
 }
 
 // The points of one baffle case in Figs. 5, 13, 15 and 16.
@@ -147,6 +185,8 @@ void add_case(const Inputs& in, const Published& pub, const CaseSpec& s, Figures
     auto& a13 = mono ? f.fig13a : f.fig15;
     if (pn && ph && prun) add_point(in, base, "published", pn, *prun / *ph, sbd, a13, false);
     add_point(in, base, "ours", on, case_metric("runup_ratio_R1", b, in.cases), sbd, a13, false);
+    if (!mono || s.diameter_mm == 8 || s.diameter_mm == 16)
+        add_force_points(in, pub, s, base, f.fig7);
     if (!mono) {
         auto a = case_metric("alpha_dyn_R1", b, in.cases);
         if (a && on) {
@@ -158,7 +198,8 @@ void add_case(const Inputs& in, const Published& pub, const CaseSpec& s, Figures
         }
         return;
     }
-    add_fig5(in, pub, s, base, f.fig5);
+    add_force_points(in, pub, s, base, f.fig5);
+    add_fig3(in, s, base, f.fig3);
     add_point(in, base, "ours", on, case_metric("alpha_dyn_R1", b, in.cases), sbd, f.fig13b, true);
     const auto pnp = pub.at("Table 4", "N_Fr_prime", s), phf = pub.at("Table 4", "h_f_fro", s);
     if (pnp && phf && prun)
@@ -258,7 +299,10 @@ json::Value plot_data(const Inputs& in, const std::vector<Row>& rows) {
     for (const auto& s : catalog())
         if (s.variant == "baffle") add_case(in, pub, s, f);
     add_fig13b_published(in, f.fig13b);
+    pd["fig3"] = f.fig3;
+    pd["fig3_bands"] = fig3_bands(in);
     pd["fig5"] = f.fig5;
+    pd["fig7"] = f.fig7;
     pd["fig13a"] = f.fig13a;
     pd["fig13b"] = f.fig13b;
     pd["fig15"] = f.fig15;

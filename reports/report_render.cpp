@@ -89,6 +89,10 @@ const char* kStyle =
     "#table-summary td.num{text-align:right}#table-summary td{white-space:nowrap}"
     "#conditions{margin:0.3em 0;padding-left:1.2em}#conditions li{margin:0.15em 0}"
     ".disagree{color:#a00}"
+    ".figrow{display:flex;flex-wrap:wrap;gap:12px;align-items:flex-start;margin:1em 0}"
+    ".figrow figure{flex:0 1 900px;margin:0}.figrow .omitted{flex:0 1 900px}"
+    ".figrow .beside{flex:1 1 380px;min-width:0;font-size:82%}"
+    ".figrow .beside table{width:100%;margin:0}"
     "table{border-collapse:collapse;margin:1em 0;font-size:90%}"
     "td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
     ".profile{background:#fff3c4}.profile td:first-child{border-left:4px solid #c98f00;"
@@ -235,25 +239,64 @@ void html_fit(const FitSummary& fit, std::ostringstream& h) {
     }
 }
 
-void html_plots(const PlotSet& plots, const std::filesystem::path& plots_dir,
-                std::ostringstream& h) {
-    h << "<h2>Plots</h2>\n";
-    if (!plots.message.empty()) h << "<p>" << esc(plots.message) << "</p>\n";
-    for (const auto& p : plots.plots) {
-        if (p.ok)
-            h << "<figure><img alt=\"" << esc(p.title) << "\" src=\"data:image/png;base64,"
-              << base64(image_bytes((plots_dir / p.file).string())) << "\"><figcaption>"
-              << esc(p.title) << "</figcaption></figure>\n";
-        else
-            h << "<p>" << esc(p.title) << ": omitted — " << esc(p.reason) << "</p>\n";
-    }
-}
-
 std::string row_class(const std::string& status) {
     if (status == status::kPass) return "pass";
     if (status == status::kFail || status == status::kDoesNotHold) return "fail";
     if (status == status::kHolds) return "model";
     return "notrun";
+}
+// The claims whose source names the figure of plot `id` ("fig3" <- "Fig. 3a; Text ...").
+std::vector<const Row*> claims_beside(const Outcome& res, const std::string& id) {
+    std::vector<const Row*> out;
+    if (id.rfind("fig", 0) != 0) return out;
+    const std::string want = id.substr(3);
+    for (const auto& r : res.rows) {
+        if (r.group != "Claims" && r.group != kModelGroup) continue;
+        for (size_t at = r.source.find("Fig. "); at != std::string::npos;
+             at = r.source.find("Fig. ", at + 5)) {
+            size_t end = at + 5;
+            while (end < r.source.size() && std::isdigit(static_cast<unsigned char>(r.source[end])))
+                ++end;
+            if (r.source.substr(at + 5, end - at - 5) == want) {
+                out.push_back(&r);
+                break;
+            }
+        }
+    }
+    return out;
+}
+
+std::string claim_id(const Row& r) { return r.key.substr(0, r.key.find(' ')); }
+
+void html_claims_beside(const std::vector<const Row*>& claims, std::ostringstream& h) {
+    if (claims.empty()) return;
+    h << "<div class=\"beside\"><table><tr><th>claim it checks</th><th>published</th><th>ours</th>"
+      << "<th>status</th></tr>\n";
+    for (const Row* r : claims)
+        h << "<tr class=\"" << row_class(r->status) << "\"><td><a href=\"#" << anchor(r->group)
+          << "\">" << esc(claim_id(*r)) << "</a><br><span class=\"small\">" << esc(r->note)
+          << "</span></td><td>" << fmt(r->published) << "</td><td>" << fmt(r->ours) << "</td><td>"
+          << r->status << "</td></tr>\n";
+    h << "</table>\n";
+}
+
+void html_plots(const PlotSet& plots, const Outcome& res, const std::filesystem::path& plots_dir,
+                std::ostringstream& h) {
+    h << "<h2>Plots</h2>\n<p>The paper's figures we draw from the results, each beside the "
+         "published claims it checks.</p>\n";
+    if (!plots.message.empty()) h << "<p>" << esc(plots.message) << "</p>\n";
+    for (const auto& p : plots.plots) {
+        h << "<div class=\"figrow\" id=\"plot-" << esc(p.id) << "\">";
+        if (p.ok)
+            h << "<figure><img alt=\"" << esc(p.title) << "\" src=\"data:image/png;base64,"
+              << base64(image_bytes((plots_dir / p.file).string())) << "\"><figcaption>"
+              << esc(p.title) << "</figcaption></figure>\n";
+        else
+            h << "<p class=\"omitted\">" << esc(p.title) << ": omitted — " << esc(p.reason)
+              << "</p>\n";
+        html_claims_beside(claims_beside(res, p.id), h);
+        h << "</div>\n";
+    }
 }
 
 void html_groups(const Outcome& res, std::ostringstream& h) {
@@ -304,7 +347,14 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
         if (p.ok)
             md << "![" << p.title << "](plots/" << p.file << ")\n\n";
         else
-            md << "- " << p.title << ": omitted — " << p.reason << "\n";
+            md << "- " << p.title << ": omitted — " << p.reason << "\n\n";
+        const auto claims = claims_beside(res, p.id);
+        if (claims.empty()) continue;
+        md << "| claim it checks | published | ours | status |\n|---|---|---|---|\n";
+        for (const Row* r : claims)
+            md << "| " << claim_id(*r) << ": " << md_cell(r->note) << " | " << fmt(r->published)
+               << " | " << fmt(r->ours) << " | " << r->status << " |\n";
+        md << "\n";
     }
     md_groups(res, md);
     md << "\n## Supported claim metrics\n\n";
@@ -325,7 +375,7 @@ std::string render_html(const Options& opt, const Inputs& in, const Outcome& res
     h << "<h2 id=\"speed-against-accuracy\">Speed against accuracy</h2>\n"
       << tradeoff_html(in.trade, plots.trade_figures, plots.message);
     html_fit(in.fit, h);
-    html_plots(plots, plots_dir, h);
+    html_plots(plots, res, plots_dir, h);
     html_groups(res, h);
     h << "<h2>Supported claim metrics</h2>\n<ul>";
     for (const auto& [m, d] : supported_metrics())

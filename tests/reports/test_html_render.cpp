@@ -88,9 +88,19 @@ TEST(ReportHtml, RendersInHeadlessChromiumWithEmbeddedPngs) {
         ASSERT_GT(bytes.size(), 8u);
         EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
     }
-    // The fixture has data for the parity plot, all eight figures (2, 4, 5, 6, 8, 13, 15, 16)
-    // and one trade study.
-    EXPECT_EQ(images, 10);
+    // The fixture has data for the parity plot, all ten figures (2, 3, 4, 5, 6, 7, 8, 13, 15,
+    // 16) and one trade study.
+    EXPECT_EQ(images, 12);
+    // Each figure stands beside the claims whose source names it: C3 ("Fig. 3b") by Fig. 3,
+    // C7 ("Fig. 5") by Fig. 5, and not the other way round.
+    auto block = [&](const std::string& id) {
+        const size_t a = dom.find("id=\"plot-" + id + "\"");
+        return a == std::string::npos ? std::string() : dom.substr(a, dom.find("</table>", a) - a);
+    };
+    EXPECT_NE(block("fig3").find(">C3</a>"), std::string::npos);
+    EXPECT_EQ(block("fig3").find(">C7</a>"), std::string::npos);
+    EXPECT_NE(block("fig5").find(">C7</a>"), std::string::npos);
+    EXPECT_EQ(block("fig5").find(">C3</a>"), std::string::npos);
     // The Pareto plot sits in the trade-study section, after the case's table.
     const size_t pareto = dom.find("<img alt=\"Pareto plot, mono-d10-a35-baffle");
     ASSERT_NE(pareto, std::string::npos);
