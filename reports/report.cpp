@@ -149,6 +149,7 @@ Inputs load_inputs(const Options& opt) {
     // Trade study: this run's results first, then the committed copies.
     in.trade = find_tradeoffs(opt.results_dir, opt.committed_tradeoff_dir);
     in.conditions = run_conditions(in.cases, in.trade);
+    in.convergence = force_convergence(in.trade);
     return in;
 }
 
@@ -256,6 +257,7 @@ json::Value diff_json(const Inputs& in, const Outcome& res) {
     return json::Object{{"summary", summary},
                         {"summary_stats", summary_stats_json(res.stats)},
                         {"conditions", conditions_json(in.conditions)},
+                        {"force_convergence", convergence_json(in.convergence)},
                         {"rows", rows},
                         {"tradeoff", tradeoff_json(in.trade)}};
 }

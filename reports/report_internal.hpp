@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "conditions.hpp"
+#include "convergence.hpp"
 #include "model.hpp"
 #include "report.hpp"
 #include "tradeoff.hpp"
@@ -23,7 +24,8 @@ struct Inputs {
     std::map<std::string, CaseData> cases;
     FitSummary fit;
     TradeSet trade;
-    Conditions conditions;  // from the finished cases and the trade study
+    Conditions conditions;    // from the finished cases and the trade study
+    Convergence convergence;  // from the trade study
 };
 
 struct Plot {

@@ -88,7 +88,7 @@ const char* kStyle =
     "{padding:1px 5px}#table-summary .band{font-size:85%;color:#555}"
     "#table-summary td.num{text-align:right}#table-summary td{white-space:nowrap}"
     "#conditions{margin:0.3em 0;padding-left:1.2em}#conditions li{margin:0.15em 0}"
-    ".disagree{color:#a00}"
+    ".disagree{color:#a00}.conv tr.derived td{font-style:italic}.conv tr.rule td{font-weight:bold}"
     ".figrow{display:flex;flex-wrap:wrap;gap:12px;align-items:flex-start;margin:1em 0}"
     ".figrow figure{flex:0 1 900px;margin:0}.figrow .omitted{flex:0 1 900px}"
     ".figrow .beside{flex:1 1 380px;min-width:0;font-size:82%}"
@@ -340,6 +340,7 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
     md_stats(res, md);
     md << "\n## Speed against accuracy\n\n"
        << tradeoff_markdown(in.trade, plots.trade_figures, plots.message);
+    md << "\n## A force that converges\n\n" << convergence_markdown(in.convergence);
     md_fit(in.fit, md);
     md << "\n## Plots\n\n";
     if (!plots.message.empty()) md << plots.message << "\n";
@@ -374,6 +375,8 @@ std::string render_html(const Options& opt, const Inputs& in, const Outcome& res
     html_choices_prose(in, h);
     h << "<h2 id=\"speed-against-accuracy\">Speed against accuracy</h2>\n"
       << tradeoff_html(in.trade, plots.trade_figures, plots.message);
+    h << "<h2 id=\"force-convergence\">A force that converges</h2>\n"
+      << convergence_html(in.convergence);
     html_fit(in.fit, h);
     html_plots(plots, res, plots_dir, h);
     html_groups(res, h);

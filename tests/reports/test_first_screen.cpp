@@ -12,6 +12,8 @@
 #include "reference_tables.hpp"
 #include "report.hpp"
 #include "summary_stats.hpp"
+#include "trade_fixture.hpp"
+#include "tradeoff.hpp"
 
 namespace {
 
@@ -76,13 +78,7 @@ TEST(SummaryStats, DiffJsonCarriesTheStatsOfEveryTable) {
         std::snprintf(name, sizeof name, "mono-d%g-a35-baffle", d);
         bbtest::write_case(res, name, {{"F_R1_peak", pub * f}});
     }
-    bb::report::Options o;
-    o.results_dir = res.string();
-    o.out_dir = (root / "out").string();
-    o.reference_dir = ref.string();
-    o.plots = false;
-    o.committed_tradeoff_dir = (root / "none").string();
-    const auto out = bb::report::run(o);
+    const auto out = bbtest::run_report(root, ref, false);
     const auto diff = bb::json::parse_file(out.diff_json);
     const bb::json::Value* r1 = nullptr;
     int entries = 0;
@@ -221,11 +217,9 @@ TEST(FirstScreen, ParityPlotAndPerTableSummaryFitA1400x900Window) {
     const path root = bbtest::fresh_dir("first_screen");
     const path ref = bbtest::make_reference(root), res = root / "results";
     write_full_results(ref, res);
-    bb::report::Options o;
-    o.results_dir = res.string();
-    o.out_dir = (root / "out").string();
-    o.reference_dir = ref.string();  // the committed trade files: the long measured lines
-    const auto out = bb::report::run(o);
+    // The source tree's committed trade files (an absolute path): the long measured lines.
+    const auto out =
+        bbtest::run_report(root, ref, true, bb::report::default_committed_tradeoff_dir());
     ASSERT_TRUE(out.plots_available);
     std::string html = bbtest::slurp(out.index_html);
     ASSERT_NE(html.find("</body>"), std::string::npos);
