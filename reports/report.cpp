@@ -258,6 +258,7 @@ json::Value diff_json(const Inputs& in, const Outcome& res) {
                         {"summary_stats", summary_stats_json(res.stats)},
                         {"conditions", conditions_json(in.conditions)},
                         {"force_convergence", convergence_json(in.convergence)},
+                        {"why_we_differ", why_differ_json(in.why)},
                         {"rows", rows},
                         {"tradeoff", tradeoff_json(in.trade)}};
 }
@@ -266,8 +267,13 @@ json::Value diff_json(const Inputs& in, const Outcome& res) {
 
 Outcome run(const Options& opt) {
     Outcome res;
-    const Inputs in = load_inputs(opt);
+    Inputs in = load_inputs(opt);
     judge_rows(in, res);
+    const auto& fid = in.conditions.fidelity.by_value;
+    // Without a finished calibration case, "ours" is the trade study's rung of the profile the
+    // other cases ran, else of quick (the profile of `make quick`).
+    in.why = why_we_differ(in.cases, res.rows, in.tolerances, in.trade,
+                           fid.size() == 1 ? fid.begin()->first : "quick");
     summary_lines(in, res);
     fs::create_directories(opt.out_dir);
     const fs::path out(opt.out_dir), plots_dir = out / "plots";

@@ -12,6 +12,7 @@
 #include "model.hpp"
 #include "report.hpp"
 #include "tradeoff.hpp"
+#include "why_differ.hpp"
 
 namespace bb::report::detail {
 
@@ -26,6 +27,7 @@ struct Inputs {
     TradeSet trade;
     Conditions conditions;    // from the finished cases and the trade study
     Convergence convergence;  // from the trade study
+    WhyDiffer why;            // from the judged rows and the trade study (after judging)
 };
 
 struct Plot {

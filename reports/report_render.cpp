@@ -341,6 +341,7 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
     md << "\n## Speed against accuracy\n\n"
        << tradeoff_markdown(in.trade, plots.trade_figures, plots.message);
     md << "\n## A force that converges\n\n" << convergence_markdown(in.convergence);
+    md << "\n## Why we differ (10 mm at 35°)\n\n" << why_differ_markdown(in.why);
     md_fit(in.fit, md);
     md << "\n## Plots\n\n";
     if (!plots.message.empty()) md << plots.message << "\n";
@@ -377,6 +378,7 @@ std::string render_html(const Options& opt, const Inputs& in, const Outcome& res
       << tradeoff_html(in.trade, plots.trade_figures, plots.message);
     h << "<h2 id=\"force-convergence\">A force that converges</h2>\n"
       << convergence_html(in.convergence);
+    h << "<h2 id=\"why-we-differ\">Why we differ (10 mm at 35°)</h2>\n" << why_differ_html(in.why);
     html_fit(in.fit, h);
     html_plots(plots, res, plots_dir, h);
     html_groups(res, h);
