@@ -114,8 +114,8 @@ const char* kRule =
     "by at most 10 % from 5 GPa to 50 GPa, and by no more than the realisation scatter, on every "
     "case of the table. Change: |P(50 GPa) − P(5 GPa)| / |P(50 GPa)|; scatter: the largest "
     "|difference| of a realisation rung (another packing seed) from its base. Peaks in N per the "
-    "paper's 0.3 m; `mean`: interval-mean force (impulse per interval), `inst`: instantaneous "
-    "sample; `recorded`: the rung's F_R1_peak / F_R2_peak at its own sampling.";
+    "paper's 0.3 m; mean: interval-mean force (impulse per interval), inst: instantaneous "
+    "sample; recorded: the rung's F_R1_peak / F_R2_peak at its own sampling.";
 
 std::string missing_note(const ConvergenceCase& c) {
     if (c.has_peaks) return "";

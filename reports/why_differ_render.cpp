@@ -79,7 +79,9 @@ std::string why_differ_html(const WhyDiffer& w) {
     h << "</tr>\n";
     for (const auto& r : w.rows) {
         const bool open = r.verdict == "not explained" || r.verdict.rfind("partly", 0) == 0;
-        h << "<tr" << (open ? " class=\"fail\"" : "") << ">";
+        const bool closed =
+            r.verdict.rfind("agrees", 0) == 0 || r.verdict.rfind("explained", 0) == 0;
+        h << "<tr" << (open ? " class=\"fail\"" : closed ? " class=\"pass\"" : "") << ">";
         const auto c = cells(w, r);
         for (size_t i = 0; i < c.size(); ++i) {
             // An effect's cell says in its title where the number comes from, or why there is none.
