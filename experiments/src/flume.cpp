@@ -272,12 +272,12 @@ void write_packing_cache(const std::string& path, const Packing& p) {
     out.commit();
 }
 
-std::optional<Packing> read_packing_cache(const std::string& path, const Case& c, const Fidelity& f,
-                                          std::string& why, bool& no_checksum) {
+bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& f, Packing& out,
+                        std::string& why, bool& no_checksum) {
     no_checksum = false;
     if (!std::filesystem::exists(path)) {
         why = "does not exist";
-        return std::nullopt;
+        return false;
     }
     Packing p;
     p.key = packing_key(c, f);
@@ -285,11 +285,11 @@ std::optional<Packing> read_packing_cache(const std::string& path, const Case& c
         h5::File file = h5::File::open(path);
         if (!file.has_attr("complete") || file.attr_double("complete") != 1) {
             why = "is partial";
-            return std::nullopt;
+            return false;
         }
         if (file.attr_string("key") != p.key) {
             why = "is stale (prepared for other settings)";
-            return std::nullopt;
+            return false;
         }
         size_t rows = 0, cols = 0;
         const auto x = file.read2d("position", rows, cols);
@@ -297,13 +297,13 @@ std::optional<Packing> read_packing_cache(const std::string& path, const Case& c
         const auto sp = file.read_int("species");
         if (cols != 3 || rows != p.radius.size() || rows != sp.size()) {
             why = "is malformed (its arrays differ in shape)";
-            return std::nullopt;
+            return false;
         }
         no_checksum = !file.has_attr("checksum");
         if (!no_checksum &&
             file.attr_string("checksum") != packing_checksum(x, p.radius, sp, p.key)) {
             why = "is corrupt: its data changed after it was written (checksum mismatch)";
-            return std::nullopt;
+            return false;
         }
         for (size_t i = 0; i < rows; ++i) {
             p.pos.push_back({x[3 * i], x[3 * i + 1], x[3 * i + 2]});
@@ -313,13 +313,14 @@ std::optional<Packing> read_packing_cache(const std::string& path, const Case& c
         p.settle_time = file.attr_double("settle_time");
     } catch (const UserError& e) {
         why = std::string("cannot be read (") + e.what() + ")";
-        return std::nullopt;
+        return false;
     }
     if (const std::string bad = packing_problem(p, c, f); !bad.empty()) {
         why = "is not a valid start: " + bad;
-        return std::nullopt;
+        return false;
     }
-    return p;
+    out = std::move(p);
+    return true;
 }
 
 Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
@@ -333,25 +334,25 @@ Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cac
     };
     std::string why;
     bool no_checksum = false;
-    if (auto p = read_packing_cache(path, c, f, why, no_checksum); p && !no_checksum)
-        return loaded(*p);
+    Packing p;
+    if (read_packing_cache(path, c, f, p, why, no_checksum) && !no_checksum) return loaded(p);
     // Preparing (or upgrading) a cache file: one process at a time; whoever waited finds the
     // file the other one wrote.
     const FileLock lock(path + ".lock", verbose ? "packing " + c.size_key() +
                                                       ": another process is preparing " + path +
                                                       "; waiting for it"
                                                 : "");
-    if (auto p = read_packing_cache(path, c, f, why, no_checksum)) {
+    if (read_packing_cache(path, c, f, p, why, no_checksum)) {
         if (no_checksum) {
-            write_packing_cache(path, *p);
+            write_packing_cache(path, p);
             if (verbose)
                 std::printf("packing cache %s: checked and given a checksum\n", path.c_str());
         }
-        return loaded(*p);
+        return loaded(p);
     }
     if (verbose && why != "does not exist")
         std::printf("packing cache %s %s: rebuilding it\n", path.c_str(), why.c_str());
-    Packing p = make_packing(c, f, threads, verbose);
+    p = make_packing(c, f, threads, verbose);
     p.key = packing_key(c, f);
     if (const std::string bad = packing_problem(p, c, f); !bad.empty())
         throw UserError(c.name + ": the packing just prepared is not a valid start (" + bad +

@@ -3,7 +3,6 @@
 // base z = 0, x downslope, y across. Block from x = 0 (back wall) to the gate at x = 0.4 m;
 // R1's upstream face 1.9 m downstream of the gate; R2 L_B = 0.21 m behind R1; distal end (outlet)
 // at x = 4.0 m; energy datum at the distal end (x = 4, z = 0), as the paper's Eq. 3.
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,11 +71,11 @@ Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cac
 // settle_time, checksum (FNV-1a of the three datasets' bytes and the key, 16 hex digits),
 // complete = 1. Written atomically.
 void write_packing_cache(const std::string& path, const Packing& p);
-// The packing stored in `path` for (c, f), or nothing with the reason in `why` (missing, stale,
-// partial, checksum mismatch, or the packing_problem). `no_checksum` is set for an older file
-// that has none (returned when its spheres are valid).
-std::optional<Packing> read_packing_cache(const std::string& path, const Case& c, const Fidelity& f,
-                                          std::string& why, bool& no_checksum);
+// True with the packing stored in `path` for (c, f) in `out`; false with the reason in `why`
+// (missing, stale, partial, checksum mismatch, or the packing_problem). `no_checksum` is set for
+// an older file that has none (accepted when its spheres are valid).
+bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& f, Packing& out,
+                        std::string& why, bool& no_checksum);
 // Why `p` cannot start a run of (c, f), naming the spheres ("" when it can): sphere counts and
 // radii per species, finite positions, no sphere reaching into the block's walls (base, back wall,
 // gate, side walls) or into another sphere by more than the engine's overlap limit (0.3 of the

@@ -67,6 +67,7 @@ struct CacheTest : ::testing::Test {
     std::string path = packing_path(c, f, dir.string());
     std::string why;
     bool no_checksum = false;
+    Packing loaded;
     void TearDown() override { fs::remove_all(dir); }
 };
 
@@ -77,11 +78,11 @@ TEST_F(CacheTest, ALatticeIsAValidStartAndRoundTrips) {
     ASSERT_EQ(p.pos.size(), 2402u);
     EXPECT_EQ(packing_problem(p, c, f), "");
     write_packing_cache(path, p);
-    const auto q = read_packing_cache(path, c, f, why, no_checksum);
-    ASSERT_TRUE(q) << why;
+    Packing q;
+    ASSERT_TRUE(read_packing_cache(path, c, f, q, why, no_checksum)) << why;
     EXPECT_FALSE(no_checksum);
-    EXPECT_EQ(q->pos.size(), p.pos.size());
-    EXPECT_EQ(q->pos[2401].z, p.pos[2401].z);
+    EXPECT_EQ(q.pos.size(), p.pos.size());
+    EXPECT_EQ(q.pos[2401].z, p.pos[2401].z);
 }
 
 TEST_F(CacheTest, ASphereMovedHalfAMillimetreFailsTheChecksum) {
@@ -89,7 +90,7 @@ TEST_F(CacheTest, ASphereMovedHalfAMillimetreFailsTheChecksum) {
     // 0.5 mm is inside the lattice's 0.5 mm gap: the spheres are still a valid start, only the
     // checksum can tell (it moved N_Fr from 8.103 to 8.253 in the run).
     move_sphere_in_file(path, 100, 5e-4);
-    EXPECT_FALSE(read_packing_cache(path, c, f, why, no_checksum));
+    EXPECT_FALSE(read_packing_cache(path, c, f, loaded, why, no_checksum));
     EXPECT_TRUE(has(why, "checksum mismatch")) << why;
 }
 
@@ -99,7 +100,7 @@ TEST_F(CacheTest, SpheresThatCannotStartARunAreNamed) {
     Packing p = lattice(c, f);
     p.pos[1] = {p.pos[0].x + 0.001, p.pos[0].y, p.pos[0].z};
     write_packing_cache(path, p);
-    EXPECT_FALSE(read_packing_cache(path, c, f, why, no_checksum));
+    EXPECT_FALSE(read_packing_cache(path, c, f, loaded, why, no_checksum));
     EXPECT_TRUE(has(why, "spheres 0 and 1 overlap by 180 %")) << why;
     // Sphere 5 sunk to z = 2 mm: (5 - 2) / 5 = 60 % of its radius into the base.
     p = lattice(c, f);
@@ -133,7 +134,7 @@ TEST_F(CacheTest, AnOlderFileWithoutChecksumIsCheckedAndGivenOne) {
         out.file().attr("complete", 1.0);
         out.commit();
     }
-    ASSERT_TRUE(read_packing_cache(path, c, f, why, no_checksum)) << why;
+    ASSERT_TRUE(read_packing_cache(path, c, f, loaded, why, no_checksum)) << why;
     EXPECT_TRUE(no_checksum);
     const Packing q = settled_packing(c, f, dir.string(), 1, false);
     EXPECT_EQ(q.pos[3].x, p.pos[3].x);
