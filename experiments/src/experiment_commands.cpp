@@ -310,8 +310,13 @@ void register_experiment_commands(CLI::App& app) {
                 const Job& j = queue[it->second];
                 running.erase(it);
                 const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
-                failed += !ok;
-                std::printf("  %s %s / %s\n", ok ? "finished" : "FAILED (see its log)",
+                // Another trade study's child holds the rung's log: it is running there.
+                const bool busy = WIFEXITED(st) && WEXITSTATUS(st) == kLogBusy;
+                failed += !ok && !busy;
+                std::printf("  %s %s / %s\n",
+                            ok     ? "finished"
+                            : busy ? "skipped (running elsewhere)"
+                                   : "FAILED (see its log)",
                             j.c->name.c_str(), j.r->name.c_str());
                 std::fflush(stdout);
             }
