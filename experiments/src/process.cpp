@@ -169,24 +169,70 @@ FileLock::~FileLock() {
     if (fd_ >= 0) ::close(fd_);
 }
 
-void unblock_signals_in_child() {
+namespace {
+// The self-pipe: the handler only writes the signal's number to it; the stop thread reads it.
+int g_stop_pipe[2] = {-1, -1};
+
+extern "C" void on_stop_signal(int sig) {
+    const int saved = errno;
+    const auto b = static_cast<unsigned char>(sig);
+    if (write(g_stop_pipe[1], &b, 1) < 0) {
+        // nothing to do in a handler: the pipe is full only if a stop is already under way
+    }
+    errno = saved;
+}
+
+void default_signals() {
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &dfl, nullptr);
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
+}
+}  // namespace
+
+pid_t fork_child() {
+    // The stop signals stay blocked across fork, so that the child never runs this process's
+    // handler (it would report the signal to the parent's stop thread); the child then gets the
+    // default handling before it unblocks them.
+    const sigset_t stop = stop_signals();
+    sigset_t old;
+    pthread_sigmask(SIG_BLOCK, &stop, &old);
+    const pid_t pid = fork();
+    if (pid == 0) {
+        default_signals();
+        return 0;
+    }
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    return pid;
 }
 
 void install_signal_handling() {
     static std::once_flag once;
     std::call_once(once, [] {
-        const sigset_t s = stop_signals();
-        pthread_sigmask(SIG_BLOCK, &s, nullptr);
-        std::thread([s] {
-            int sig = 0;
-            while (sigwait(&s, &sig) != 0) {
+        if (pipe2(g_stop_pipe, O_CLOEXEC) != 0) return;  // no handling rather than no program
+        std::thread([] {
+            unsigned char sig = 0;
+            while (read(g_stop_pipe[0], &sig, 1) != 1) {
             }
             stop_process(sig);
         }).detach();
-        // main returning while the signal thread stops the children must not exit with 0.
+        // Handlers rather than a blocked mask: children started by system() or popen() inherit
+        // the mask, not the handlers, so they keep the default handling. SA_RESTART: the
+        // interrupted thread's system calls resume. A signal ignored at start (nohup, a
+        // background job of a script) stays ignored.
+        struct sigaction sa {};
+        sa.sa_handler = on_stop_signal;
+        sigemptyset(&sa.sa_mask);
+        sa.sa_flags = SA_RESTART;
+        for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+            struct sigaction old {};
+            sigaction(sig, nullptr, &old);
+            if (old.sa_handler != SIG_IGN) sigaction(sig, &sa, nullptr);
+        }
+        // main returning while the stop thread stops the children must not exit with 0.
         std::atexit([] {
             bool stopping = false;
             {
@@ -218,13 +264,12 @@ pid_t spawn_logged(const std::vector<std::string>& args, const std::string& log,
         lock.unlock();
         park();
     }
-    const pid_t pid = fork();
+    const pid_t pid = fork_child();
     if (pid < 0) throw UserError("cannot start a child process for " + args.at(0));
     if (pid == 0) {
         // Die with the parent, however it ends (also SIGKILL); it may have ended already.
         prctl(PR_SET_PDEATHSIG, SIGTERM);
         if (getppid() != parent) _exit(128 + SIGTERM);
-        unblock_signals_in_child();
         // The log is truncated only under its lock: a second sweep's child of the same case
         // finds it held by the live one and leaves the log alone.
         const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT, 0644);

@@ -50,17 +50,18 @@ class FileLock {
     int fd_ = -1;
 };
 
-// Signals: call first in main, before any other thread exists (OpenMP's pool included).
-// SIGINT, SIGTERM and SIGHUP are blocked in every thread and a thread waits for them. On the
-// first one it: starts no more children; sends the signal to every child of spawn_logged and
-// SIGKILL to those still alive after kStopGraceSeconds; waits for them; deletes the partial files
-// of atomic writes (io/partial_files.hpp); prints one line naming the signal and what it stopped;
-// flushes stdout and stderr; exits with 128 + the signal's number (130 for SIGINT, 143 for
-// SIGTERM). A child process gets the default signal handling back before exec.
+// Signals: call first in main, before any other thread exists. SIGINT, SIGTERM and SIGHUP get a
+// handler that hands them to a stop thread (one ignored at start stays ignored). On the first
+// one the stop thread: starts no more children; sends the signal to every child of
+// spawn_logged and SIGKILL to those still alive after kStopGraceSeconds; waits for them; deletes
+// the partial files of atomic writes (io/partial_files.hpp); prints one line naming the signal and
+// what it stopped; flushes stdout and stderr; exits with 128 + the signal's number (130 for
+// SIGINT, 143 for SIGTERM). Programs this one starts keep the default handling.
 void install_signal_handling();
 inline constexpr double kStopGraceSeconds = 20;
 
-// For a child between fork and exec (async-signal-safe): unblocks every signal.
-void unblock_signals_in_child();
+// fork() for a child that will exec: in the child (0 returned) SIGINT, SIGTERM and SIGHUP have
+// their default handling and no signal is blocked.
+pid_t fork_child();
 
 }  // namespace bb::exp

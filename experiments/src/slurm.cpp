@@ -78,14 +78,13 @@ Child run_program(const std::vector<std::string>& args) {
     argv.push_back(nullptr);
     int fds[2];
     if (pipe(fds) != 0) throw UserError(std::string("pipe: ") + std::strerror(errno));
-    const pid_t pid = fork();
+    const pid_t pid = fork_child();  // sbatch gets the default handling of SIGINT and SIGTERM
     if (pid < 0) {
         close(fds[0]);
         close(fds[1]);
         throw UserError(std::string("fork: ") + std::strerror(errno));
     }
     if (pid == 0) {
-        unblock_signals_in_child();  // sbatch gets the default handling of SIGINT and SIGTERM
         dup2(fds[1], 1);
         dup2(fds[1], 2);
         close(fds[0]);

@@ -9,6 +9,8 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -45,15 +47,16 @@ pid_t read_pid(int fd) {
 
 }  // namespace
 
-// Item 2 and item 10: SIGTERM to a sweep-like process (the signal Slurm, `timeout` and `kill PID`
-// send) reaches its child, the process waits for it, deletes its partial file, says what it
-// stopped and exits with 128 + 15.
-TEST(Signals, SigtermStopsTheChildrenDeletesPartialFilesAndExits143) {
-    const fs::path dir = scratch_dir("rel_sigterm");
+// Item 2 and item 10: SIGTERM (what Slurm, `timeout` and `kill PID` send) or SIGINT (Ctrl-C) to a
+// sweep-like process reaches its child, the process waits for it, deletes its partial file, says
+// what it stopped and exits with 128 + the signal.
+void expect_stop_by(int sig, const std::string& name) {
+    const fs::path dir = scratch_dir("rel_stop_" + name);
     int fds[2];
     ASSERT_EQ(pipe(fds), 0);
     const pid_t sweep = fork();
     if (sweep == 0) {
+        for (const int s : {SIGINT, SIGTERM, SIGHUP}) std::signal(s, SIG_DFL);  // as in a shell
         install_signal_handling();
         const int err = ::open((dir / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         dup2(err, 2);
@@ -70,20 +73,54 @@ TEST(Signals, SigtermStopsTheChildrenDeletesPartialFilesAndExits143) {
     close(fds[0]);
     ASSERT_GT(child, 0);
     ASSERT_TRUE(fs::exists(dir / "case.h5.part"));
-    ASSERT_EQ(kill(sweep, SIGTERM), 0);
+    ASSERT_EQ(kill(sweep, sig), 0);
     int st = 0;
-    // sleep dies on SIGTERM at once; the bound is the poll periods (20 ms) with a wide margin.
+    // sleep dies on the signal at once; the bound is the poll periods (20 ms) with a wide margin.
     ASSERT_TRUE(wait_for(sweep, st, 10)) << "the sweep did not stop";
     ASSERT_TRUE(WIFEXITED(st));
-    EXPECT_EQ(WEXITSTATUS(st), 128 + SIGTERM);
+    EXPECT_EQ(WEXITSTATUS(st), 128 + sig);
     errno = 0;
     EXPECT_EQ(kill(child, 0), -1) << "the child outlived the sweep";
     EXPECT_EQ(errno, ESRCH) << "the child is not reaped";
     EXPECT_FALSE(fs::exists(dir / "case.h5.part"));
     const std::string msg = read_all(dir / "stderr");
-    EXPECT_NE(msg.find("stopped by SIGTERM"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("stopped by " + name), std::string::npos) << msg;
     EXPECT_NE(msg.find("mono-d10-a35-free"), std::string::npos) << msg;
     fs::remove_all(dir);
+}
+
+TEST(Signals, SigtermStopsTheChildrenDeletesPartialFilesAndExits143) {
+    expect_stop_by(SIGTERM, "SIGTERM");
+}
+
+TEST(Signals, SigintStopsTheChildrenAndExits130) { expect_stop_by(SIGINT, "SIGINT"); }
+
+// Programs started through popen or system (git, the report's python) keep the default handling
+// of the stop signals: neither blocked nor ignored (bit sig - 1 of SigBlk and SigIgn in their
+// /proc status).
+TEST(Signals, ProgramsStartedByPopenKeepTheDefaultHandling) {
+    const pid_t p = fork();
+    if (p == 0) {
+        // A start with the default handling (a test runner in the background of a script would
+        // hand SIGINT down ignored, and an ignored signal stays ignored by design).
+        for (const int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_DFL);
+        install_signal_handling();
+        FILE* f = popen("grep -E '^Sig(Blk|Ign):' /proc/self/status", "r");
+        if (!f) _exit(90);
+        char line[128];
+        int bad = 0, lines = 0;
+        while (fgets(line, sizeof line, f)) {
+            const unsigned long long mask = std::strtoull(line + 7, nullptr, 16);
+            for (const int sig : {SIGINT, SIGTERM, SIGHUP}) bad += (mask >> (sig - 1)) & 1;
+            ++lines;
+        }
+        pclose(f);
+        _exit(lines == 2 && bad == 0 ? 0 : 1);
+    }
+    int st = 0;
+    ASSERT_EQ(waitpid(p, &st, 0), p);
+    ASSERT_TRUE(WIFEXITED(st));
+    EXPECT_EQ(WEXITSTATUS(st), 0) << "a stop signal is blocked or ignored in a popen child";
 }
 
 // Item 2: SIGKILL cannot be caught, so the child must die by itself when its parent dies
