@@ -154,6 +154,7 @@ void register_experiment_commands(CLI::App& app) {
     sweep->add_option("--partition", so->partition, "Slurm partition (with --slurm)");
     sweep->add_option("--time-limit", so->time_limit, "Slurm time limit per task (with --slurm)");
     add_run_options(sweep, so->run);
+    sweep->get_option("--threads")->description("threads per case (the same as --threads-per-job)");
     sweep->callback([so, sweep]() {
         SweepOptions o = *so;
         // --threads (a run option) means threads per case here, as --threads-per-job does.
