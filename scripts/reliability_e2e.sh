@@ -88,6 +88,7 @@ wait_for 10 bash -c "! kill -0 $run_pid 2>/dev/null || grep -q '^State:.*Z' /pro
 "$BIN" sweep --set "$CASE" --fidelity smoke --out "$R" --cache "$C" --threads-per-job 1 \
   --max-time 0.1 >"$WORK/resume.out" 2>&1 || fail "SIGKILL: the resumed sweep failed"
 [ -f "$R/$CASE.h5" ] || fail "SIGKILL: the resumed sweep wrote no result"
+grep -q "est. (s) *wall (s)" "$WORK/resume.out" || fail "the sweep's table has no estimated against actual time"
 echo "3. SIGKILL: orphan gone, resumed sweep ran"
 
 # 4. A second sweep on the folder while the first runs the case: it refuses (rc 2, running

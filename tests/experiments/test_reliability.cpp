@@ -60,6 +60,9 @@ void expect_stop_by(int sig, const std::string& name) {
         install_signal_handling();
         const int err = ::open((dir / "stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         dup2(err, 2);
+        const int out = ::open((dir / "stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(out, 1);
+        std::printf("a line still in stdio's buffer\n");     // a file: fully buffered, not flushed
         h5::AtomicFile partial((dir / "case.h5").string());  // a result being written
         const pid_t child =
             spawn_logged({"/bin/sleep", "30"}, (dir / "case.log").string(), "mono-d10-a35-free");
@@ -86,6 +89,8 @@ void expect_stop_by(int sig, const std::string& name) {
     const std::string msg = read_all(dir / "stderr");
     EXPECT_NE(msg.find("stopped by " + name), std::string::npos) << msg;
     EXPECT_NE(msg.find("mono-d10-a35-free"), std::string::npos) << msg;
+    EXPECT_NE(read_all(dir / "stdout").find("a line still in stdio's buffer\n"), std::string::npos)
+        << "buffered output was lost";
     fs::remove_all(dir);
 }
 

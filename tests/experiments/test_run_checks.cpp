@@ -143,6 +143,14 @@ TEST(RunChecks, BadOptionValuesGetOneShortLine) {
     fs::remove_all(dir);
 }
 
+// Item 10: --help names every profile, the test profile smoke too.
+TEST(RunChecks, HelpListsEveryFidelityProfile) {
+    CLI::App app;
+    register_experiment_commands(app);
+    const std::string help = app.get_subcommand("run")->help();
+    for (const char* p : {"paper", "fast", "quick", "smoke"}) EXPECT_TRUE(has(help, p)) << p;
+}
+
 // Item 7: what cannot finish is refused up front, with its estimate.
 TEST(RunChecks, RunsThatCannotFinishAreRefusedNamingMaxHours) {
     const fs::path dir = scratch_dir("checks_cost");
