@@ -1,6 +1,7 @@
 // The report's figures: plot_data.json (what the C++ side computes: published table points, the
 // jet model through fitting/jet_model.hpp, our summary values, the trade study), then plots.py,
 // then its manifest.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include "io/json.hpp"
 #include "reference_tables.hpp"
 #include "report_internal.hpp"
+#include "text.hpp"
 
 #ifndef BB_REPORTS_DIR
 #define BB_REPORTS_DIR "reports"
@@ -75,7 +77,7 @@ struct Published {
 };
 
 struct Figures {
-    json::Array fig5, fig13a, fig13b, fig15, fig16;
+    json::Array fig3, fig5, fig7, fig13a, fig13b, fig15, fig16;
 };
 
 std::optional<double> summary_of(const Inputs& in, const std::string& n, const char* k) {
@@ -107,12 +109,14 @@ void add_point(const Inputs& in, const json::Object& base, const std::string& wh
     into.push_back(o);
 }
 
-// Fig. 5: R1 and R2 peaks against N_Fr, published (Tables 3, 6) and ours.
-void add_fig5(const Inputs& in, const Published& pub, const CaseSpec& s, const json::Object& base,
-              json::Array& fig5) {
-    const auto pn = pub.at("Table 3", "N_Fr", s);
+// Figs. 5 and 7: R1 and R2 peaks against N_Fr, published (mono: Tables 3, 6; bi: Tables 5, 8)
+// and ours.
+void add_force_points(const Inputs& in, const Published& pub, const CaseSpec& s,
+                      const json::Object& base, json::Array& into) {
+    const bool mono = s.family == "mono";
+    const auto pn = pub.at(mono ? "Table 3" : "Table 5", "N_Fr", s);
     for (const char* r : {"R1", "R2"}) {
-        const auto pf = pub.at("Table 6", "F_peak", s, r);
+        const auto pf = pub.at(mono ? "Table 6" : "Table 8", "F_peak", s, r);
         const auto on = summary_of(in, s.stem() + "-free", "N_Fr");
         const auto of =
             summary_of(in, s.name(), r == std::string("R1") ? "F_R1_peak" : "F_R2_peak");
@@ -124,9 +128,44 @@ void add_fig5(const Inputs& in, const Published& pub, const CaseSpec& s, const j
                 o["row"] = r;
                 o["N_Fr"] = *n;
                 o["F"] = *f;
-                fig5.push_back(o);
+                into.push_back(o);
             }
     }
+}
+
+// Fig. 3: per mono pair, the baffle-minus-free energy differences and the E_d^{p-b} peak (the
+// claims' metrics) against the free flow's N_Fr.
+void add_fig3(const Inputs& in, const CaseSpec& s, const json::Object& base, json::Array& fig3) {
+    const auto n = summary_of(in, s.stem() + "-free", "N_Fr");
+    if (!n) return;
+    json::Object o = base;
+    o["N_Fr"] = *n;
+    bool any = false;
+    for (const auto& [key, metric] : {std::pair{"pp_increase", "dE_d_pp_baffle_minus_free"},
+                                      std::pair{"pf_decrease", "dE_d_pf_free_minus_baffle"},
+                                      std::pair{"pb_peak", "E_d_pb_peak_frac"}})
+        if (auto v = case_metric(metric, s.name(), in.cases)) {
+            o[key] = *v;
+            any = true;
+        }
+    if (any) fig3.push_back(o);
+}
+
+// The bands Fig. 3's claims state (claims.csv lower/upper), drawn behind the points.
+json::Array fig3_bands(const Inputs& in) {
+    json::Array out;
+    for (const auto& c : in.claims) {
+        const std::string metric = text::field(c, "metric");
+        const char* panel = metric == "energy_Ed_pp_increase"    ? "pp_increase"
+                            : metric == "energy_Ed_pb_peak_frac" ? "pb_peak"
+                                                                 : nullptr;
+        const auto lo = text::parse_num(text::field(c, "lower"));
+        const auto hi = text::parse_num(text::field(c, "upper"));
+        if (!panel || !lo || !hi) continue;
+        out.push_back(json::Object{
+            {"panel", panel}, {"id", text::field(c, "id")}, {"lower", *lo}, {"upper", *hi}});
+    }
+    return out;
 }
 
 // The points of one baffle case in Figs. 5, 13, 15 and 16.
@@ -146,6 +185,8 @@ void add_case(const Inputs& in, const Published& pub, const CaseSpec& s, Figures
     auto& a13 = mono ? f.fig13a : f.fig15;
     if (pn && ph && prun) add_point(in, base, "published", pn, *prun / *ph, sbd, a13, false);
     add_point(in, base, "ours", on, case_metric("runup_ratio_R1", b, in.cases), sbd, a13, false);
+    if (!mono || s.diameter_mm == 8 || s.diameter_mm == 16)
+        add_force_points(in, pub, s, base, f.fig7);
     if (!mono) {
         auto a = case_metric("alpha_dyn_R1", b, in.cases);
         if (a && on) {
@@ -157,7 +198,8 @@ void add_case(const Inputs& in, const Published& pub, const CaseSpec& s, Figures
         }
         return;
     }
-    add_fig5(in, pub, s, base, f.fig5);
+    add_force_points(in, pub, s, base, f.fig5);
+    add_fig3(in, s, base, f.fig3);
     add_point(in, base, "ours", on, case_metric("alpha_dyn_R1", b, in.cases), sbd, f.fig13b, true);
     const auto pnp = pub.at("Table 4", "N_Fr_prime", s), phf = pub.at("Table 4", "h_f_fro", s);
     if (pnp && phf && prun)
@@ -202,9 +244,52 @@ json::Array fig15_curves() {
     return curves;
 }
 
+// The quantity families of the first screen's parity plot, one panel each, in panel order.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& parity_panels() {
+    static const std::vector<std::pair<std::string, std::vector<std::string>>> p = {
+        {"flow depth and speed", {"u_f_max", "h_f_max", "h_f_fro"}},
+        {"N_Fr and N'_Fr", {"N_Fr", "N_Fr_prime"}},
+        {"peak forces", {"F_peak"}},
+        {"run-up", {"h_r_peak"}}};
+    return p;
+}
+
+// Every compared cell of Tables 3-8 (pass or fail) with its band and what colours it.
+json::Value parity_data(const Inputs& in, const std::vector<Row>& rows) {
+    json::Array points, panels;
+    for (const auto& [panel, quantities] : parity_panels()) panels.push_back(panel);
+    for (const auto& r : rows) {
+        if (r.status != status::kPass && r.status != status::kFail) continue;
+        if (r.group.rfind("Table ", 0) != 0 || !r.ours || !r.published) continue;
+        const std::string base = r.quantity.substr(0, r.quantity.find(' '));
+        std::string panel;
+        for (const auto& [p, qs] : parity_panels())
+            if (std::find(qs.begin(), qs.end(), base) != qs.end()) panel = p;
+        const auto spec = parse_case(r.case_name);
+        if (panel.empty() || !spec) continue;
+        const Tolerance tol = find_tolerance(in.tolerances, r.source, base);
+        points.push_back(json::Object{
+            {"panel", panel},
+            {"table", r.source},
+            {"quantity", r.quantity},
+            {"unit", r.unit},
+            {"case", r.case_name},
+            {"family", spec->family},
+            {"slope", spec->slope_deg},
+            {"d", spec->family == "mono" ? json::Value(spec->diameter_mm) : json::Value(nullptr)},
+            {"psd", spec->psd},
+            {"published", *r.published},
+            {"ours", *r.ours},
+            {"status", r.status},
+            {"rel", tol.relative >= 0 ? json::Value(tol.relative) : json::Value(nullptr)},
+            {"abs", tol.absolute >= 0 ? json::Value(tol.absolute) : json::Value(nullptr)}});
+    }
+    return json::Object{{"panels", panels}, {"points", points}};
+}
+
 // Data for the figures that need the model or the published tables; plots.py draws them and
 // reads the time series from the HDF5 files it is given.
-json::Value plot_data(const Inputs& in) {
+json::Value plot_data(const Inputs& in, const std::vector<Row>& rows) {
     json::Object pd, files;
     for (const auto& [n, c] : in.cases)
         if (c.ok()) files[n] = fs::absolute(c.path).string();
@@ -214,7 +299,10 @@ json::Value plot_data(const Inputs& in) {
     for (const auto& s : catalog())
         if (s.variant == "baffle") add_case(in, pub, s, f);
     add_fig13b_published(in, f.fig13b);
+    pd["fig3"] = f.fig3;
+    pd["fig3_bands"] = fig3_bands(in);
     pd["fig5"] = f.fig5;
+    pd["fig7"] = f.fig7;
     pd["fig13a"] = f.fig13a;
     pd["fig13b"] = f.fig13b;
     pd["fig15"] = f.fig15;
@@ -223,11 +311,13 @@ json::Value plot_data(const Inputs& in) {
     pd["have_fit"] = in.fit.ours.has_value();
     pd["fit_source"] = in.fit.source;
     pd["tradeoff"] = tradeoff_plot_data(in.trade);
+    pd["parity"] = parity_data(in, rows);
     return pd;
 }
 
-// plots.py names a case's Pareto plot tradeoff-<case>.
+// plots.py names a case's Pareto plot tradeoff-<case>, the first screen's plot parity.
 constexpr const char* kTradePlotPrefix = "tradeoff-";
+constexpr const char* kParityPlot = "parity";
 
 // The manifest plots.py wrote: the paper's figures, and the Pareto plots by case.
 void read_manifest(const fs::path& plots_dir, PlotSet& set) {
@@ -241,6 +331,10 @@ void read_manifest(const fs::path& plots_dir, PlotSet& set) {
         pl.ok = !pl.file.empty() && fs::exists(plots_dir / pl.file) &&
                 read_bytes((plots_dir / pl.file).string()).rfind("\x89PNG", 0) == 0;
         if (!pl.ok && pl.reason.empty()) pl.reason = "image not written";
+        if (pl.id == kParityPlot) {
+            set.parity = pl;
+            continue;
+        }
         if (pl.id.rfind(kTradePlotPrefix, 0) == 0) {
             // Drawn in the trade-study section, not among the paper's figures.
             TradeFigure& tf = set.trade_figures[pl.id.substr(std::string(kTradePlotPrefix).size())];
@@ -258,8 +352,11 @@ void read_manifest(const fs::path& plots_dir, PlotSet& set) {
 
 std::string image_bytes(const std::string& path) { return read_bytes(path); }
 
-PlotSet make_plots(const Options& opt, const Inputs& in, const fs::path& plots_dir) {
+PlotSet make_plots(const Options& opt, const Inputs& in, const Outcome& res,
+                   const fs::path& plots_dir) {
     PlotSet set;
+    set.parity.id = kParityPlot;
+    set.parity.reason = "not drawn";
     if (!opt.plots) {
         set.message = "plots not requested";
         return set;
@@ -269,7 +366,7 @@ PlotSet make_plots(const Options& opt, const Inputs& in, const fs::path& plots_d
         if (e.path().extension() == ".png" || e.path().filename() == "manifest.json")
             fs::remove(e.path());
     const std::string data_path = (plots_dir / "plot_data.json").string();
-    json::write_file(data_path, plot_data(in));
+    json::write_file(data_path, plot_data(in, res.rows));
     const std::string py = python_interpreter(opt), script = plots_script(opt);
     const std::string log = (plots_dir / "plots.log").string();
     const std::string probe =

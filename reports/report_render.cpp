@@ -78,7 +78,21 @@ void md_groups(const Outcome& res, std::ostringstream& md) {
 // ---- HTML -----------------------------------------------------------------------------------
 
 const char* kStyle =
-    "body{font-family:sans-serif;margin:2em;max-width:1200px}"
+    "body{font-family:sans-serif;margin:0.6em 1em;max-width:1380px}"
+    "h1{font-size:1.45em;margin:0.2em 0}"
+    "#first-screen{display:flex;gap:14px;align-items:flex-start}"
+    "#parity{flex:0 0 auto;margin:0}#parity img{width:702px;max-width:702px}"
+    "#parity .placeholder{width:680px;height:200px;border:1px dashed #aaa;padding:10px}"
+    "#glance{flex:1 1 auto;min-width:0;font-size:88%}#glance p{margin:0.3em 0}"
+    "#table-summary{margin:0.3em 0;font-size:95%}#table-summary td,#table-summary th"
+    "{padding:1px 5px}#table-summary .band{font-size:85%;color:#555}"
+    "#table-summary td.num{text-align:right}#table-summary td{white-space:nowrap}"
+    "#conditions{margin:0.3em 0;padding-left:1.2em}#conditions li{margin:0.15em 0}"
+    ".disagree{color:#a00}.conv tr.derived td{font-style:italic}.conv tr.rule td{font-weight:bold}"
+    ".figrow{display:flex;flex-wrap:wrap;gap:12px;align-items:flex-start;margin:1em 0}"
+    ".figrow figure{flex:0 1 900px;margin:0}.figrow .omitted{flex:0 1 900px}"
+    ".figrow .beside{flex:1 1 380px;min-width:0;font-size:82%}"
+    ".figrow .beside table{width:100%;margin:0}"
     "table{border-collapse:collapse;margin:1em 0;font-size:90%}"
     "td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
     ".profile{background:#fff3c4}.profile td:first-child{border-left:4px solid #c98f00;"
@@ -91,6 +105,78 @@ const char* kStyle =
     "border-radius:3px;padding:0 3px;margin-left:4px}.badge.ref{background:#555}"
     ".small{font-size:85%;color:#555}.scroll{overflow-x:auto;max-width:100%}"
     "img{max-width:100%;border:1px solid #ddd}figure{margin:1em 0}";
+
+// The parity plot, or why it is missing.
+void html_parity(const PlotSet& plots, const std::filesystem::path& plots_dir,
+                 std::ostringstream& h) {
+    h << "<figure id=\"parity\">";
+    if (plots.parity.ok)
+        h << "<img alt=\"" << esc(plots.parity.title) << "\" src=\"data:image/png;base64,"
+          << base64(image_bytes((plots_dir / plots.parity.file).string())) << "\">";
+    else
+        h << "<p class=\"placeholder\">Parity plot (ours against published, every compared "
+             "table cell) omitted — "
+          << esc(plots.message.empty() ? plots.parity.reason : plots.message) << "</p>";
+    h << "</figure>\n";
+}
+
+// "±6 % rel or ±0.005 abs" -> "±6 % / ±0.005": the band in a narrow cell.
+std::string short_band(std::string b) {
+    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+             {" rel", ""}, {" abs", ""}, {" or ", " / "}})
+        for (size_t at = b.find(from); at != std::string::npos; at = b.find(from, at + to.size()))
+            b.replace(at, from.size(), to);
+    return b;
+}
+
+// "+1.4 … +8.2 %": the IQR's ends with one unit.
+std::string iqr_text(const ErrorStats& s) {
+    if (!s.median) return "—";
+    std::string lo = percent(s.q1);
+    if (lo.size() > 2 && lo.compare(lo.size() - 2, 2, " %") == 0) lo.resize(lo.size() - 2);
+    return lo + " … " + percent(s.q3);
+}
+
+// Per table and quantity: cells within the band, median and IQR of the signed relative error.
+void html_stats_table(const Outcome& res, std::ostringstream& h) {
+    h << "<table id=\"table-summary\"><tr><th>table</th><th>quantity</th><th>within band</th>"
+      << "<th>band</th><th>median error</th><th>IQR of the error</th></tr>\n";
+    for (size_t i = 0; i < res.stats.size(); ++i) {
+        const ErrorStats& s = res.stats[i];
+        size_t span = 1;
+        while (i + span < res.stats.size() && res.stats[i + span].group == s.group) ++span;
+        const bool first = i == 0 || res.stats[i - 1].group != s.group;
+        h << "<tr>";
+        if (first)
+            h << "<td rowspan=\"" << span << "\"><a href=\"#" << anchor(s.group) << "\">"
+              << esc(s.group) << "</a></td>";
+        h << "<td>" << esc(s.quantity) << "</td><td class=\"num\">"
+          << (s.compared ? std::to_string(s.within) + " of " + std::to_string(s.compared)
+                         : std::string("none"))
+          << (s.compared < s.cells
+                  ? " <span class=\"band\">(" + std::to_string(s.cells) + " cells)</span>"
+                  : std::string())
+          << "</td><td class=\"band\">" << esc(short_band(s.band)) << "</td><td class=\"num\">"
+          << percent(s.median) << "</td><td class=\"num\">" << esc(iqr_text(s)) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+}
+
+// What a reader sees without scrolling: the parity plot, the per-table errors, the conditions.
+void html_first_screen(const Inputs& in, const Outcome& res, const PlotSet& plots,
+                       const std::filesystem::path& plots_dir, std::ostringstream& h) {
+    h << "<div id=\"first-screen\">\n";
+    html_parity(plots, plots_dir, h);
+    h << "<div id=\"glance\">\n<p id=\"overall\"><b>"
+      << esc(counts_line("Overall (our simulations against the paper)", res.overall))
+      << "</b></p>\n<p class=\"small\">" << esc(kStatsIntro) << "</p>\n";
+    html_stats_table(res, h);
+    h << "<ul id=\"conditions\">";
+    for (const auto& l : in.conditions.lines())
+        h << "<li" << (l.disagree ? " class=\"disagree\"" : "") << "><b>" << esc(l.label)
+          << "</b>: " << esc(l.text) << "</li>";
+    h << "</ul>\n</div>\n</div>\n";
+}
 
 void html_summary(const Outcome& res, std::ostringstream& h) {
     h << "<h2>Summary</h2>\n<ul id=\"summary\">\n";
@@ -122,6 +208,13 @@ void html_summary(const Outcome& res, std::ostringstream& h) {
     h << "</ul>\n";
 }
 
+// Results of the older format record their choices as one text: shown here in full.
+void html_choices_prose(const Inputs& in, std::ostringstream& h) {
+    for (const auto& [text, cases] : in.conditions.choices_prose.by_value)
+        h << "<p class=\"small\"><b>Choices as recorded</b> (" << cases.size()
+          << " case(s)): " << esc(text) << "</p>\n";
+}
+
 void html_fit(const FitSummary& fit, std::ostringstream& h) {
     h << "<h2>Fit (Eqs. 19–21)</h2>\n";
     if (!fit.present) {
@@ -146,25 +239,64 @@ void html_fit(const FitSummary& fit, std::ostringstream& h) {
     }
 }
 
-void html_plots(const PlotSet& plots, const std::filesystem::path& plots_dir,
-                std::ostringstream& h) {
-    h << "<h2>Plots</h2>\n";
-    if (!plots.message.empty()) h << "<p>" << esc(plots.message) << "</p>\n";
-    for (const auto& p : plots.plots) {
-        if (p.ok)
-            h << "<figure><img alt=\"" << esc(p.title) << "\" src=\"data:image/png;base64,"
-              << base64(image_bytes((plots_dir / p.file).string())) << "\"><figcaption>"
-              << esc(p.title) << "</figcaption></figure>\n";
-        else
-            h << "<p>" << esc(p.title) << ": omitted — " << esc(p.reason) << "</p>\n";
-    }
-}
-
 std::string row_class(const std::string& status) {
     if (status == status::kPass) return "pass";
     if (status == status::kFail || status == status::kDoesNotHold) return "fail";
     if (status == status::kHolds) return "model";
     return "notrun";
+}
+// The claims whose source names the figure of plot `id` ("fig3" <- "Fig. 3a; Text ...").
+std::vector<const Row*> claims_beside(const Outcome& res, const std::string& id) {
+    std::vector<const Row*> out;
+    if (id.rfind("fig", 0) != 0) return out;
+    const std::string want = id.substr(3);
+    for (const auto& r : res.rows) {
+        if (r.group != "Claims" && r.group != kModelGroup) continue;
+        for (size_t at = r.source.find("Fig. "); at != std::string::npos;
+             at = r.source.find("Fig. ", at + 5)) {
+            size_t end = at + 5;
+            while (end < r.source.size() && std::isdigit(static_cast<unsigned char>(r.source[end])))
+                ++end;
+            if (r.source.substr(at + 5, end - at - 5) == want) {
+                out.push_back(&r);
+                break;
+            }
+        }
+    }
+    return out;
+}
+
+std::string claim_id(const Row& r) { return r.key.substr(0, r.key.find(' ')); }
+
+void html_claims_beside(const std::vector<const Row*>& claims, std::ostringstream& h) {
+    if (claims.empty()) return;
+    h << "<div class=\"beside\"><table><tr><th>claim it checks</th><th>published</th><th>ours</th>"
+      << "<th>status</th></tr>\n";
+    for (const Row* r : claims)
+        h << "<tr class=\"" << row_class(r->status) << "\"><td><a href=\"#" << anchor(r->group)
+          << "\">" << esc(claim_id(*r)) << "</a><br><span class=\"small\">" << esc(r->note)
+          << "</span></td><td>" << fmt(r->published) << "</td><td>" << fmt(r->ours) << "</td><td>"
+          << r->status << "</td></tr>\n";
+    h << "</table>\n";
+}
+
+void html_plots(const PlotSet& plots, const Outcome& res, const std::filesystem::path& plots_dir,
+                std::ostringstream& h) {
+    h << "<h2>Plots</h2>\n<p>The paper's figures we draw from the results, each beside the "
+         "published claims it checks.</p>\n";
+    if (!plots.message.empty()) h << "<p>" << esc(plots.message) << "</p>\n";
+    for (const auto& p : plots.plots) {
+        h << "<div class=\"figrow\" id=\"plot-" << esc(p.id) << "\">";
+        if (p.ok)
+            h << "<figure><img alt=\"" << esc(p.title) << "\" src=\"data:image/png;base64,"
+              << base64(image_bytes((plots_dir / p.file).string())) << "\"><figcaption>"
+              << esc(p.title) << "</figcaption></figure>\n";
+        else
+            h << "<p class=\"omitted\">" << esc(p.title) << ": omitted — " << esc(p.reason)
+              << "</p>\n";
+        html_claims_beside(claims_beside(res, p.id), h);
+        h << "</div>\n";
+    }
 }
 
 void html_groups(const Outcome& res, std::ostringstream& h) {
@@ -193,13 +325,22 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
                             const PlotSet& plots) {
     std::ostringstream md;
     md << "# bafflebench — comparison with Zhang & Huang\n\n" << header_note(opt, in) << "\n\n";
+    if (plots.parity.ok)
+        md << "![" << plots.parity.title << "](plots/" << plots.parity.file << ")\n\n";
     md << "Statuses:\n\n";
     for (const auto& [s, what] : status_legend()) md << "- `" << s << "`: " << what << "\n";
     md << "\n## Summary\n\n";
     for (const auto& l : res.summary_lines) md << "- " << l << "\n";
+    md << "\nRun conditions:\n\n";
+    for (const auto& l : in.conditions.lines())
+        md << "- " << l.label << ": " << md_cell(l.text) << (l.disagree ? " **(differs)**" : "")
+           << "\n";
+    for (const auto& [text, cases] : in.conditions.choices_prose.by_value)
+        md << "- Choices as recorded (" << cases.size() << " case(s)): " << md_cell(text) << "\n";
     md_stats(res, md);
     md << "\n## Speed against accuracy\n\n"
        << tradeoff_markdown(in.trade, plots.trade_figures, plots.message);
+    md << "\n## A force that converges\n\n" << convergence_markdown(in.convergence);
     md_fit(in.fit, md);
     md << "\n## Plots\n\n";
     if (!plots.message.empty()) md << plots.message << "\n";
@@ -207,7 +348,14 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
         if (p.ok)
             md << "![" << p.title << "](plots/" << p.file << ")\n\n";
         else
-            md << "- " << p.title << ": omitted — " << p.reason << "\n";
+            md << "- " << p.title << ": omitted — " << p.reason << "\n\n";
+        const auto claims = claims_beside(res, p.id);
+        if (claims.empty()) continue;
+        md << "| claim it checks | published | ours | status |\n|---|---|---|---|\n";
+        for (const Row* r : claims)
+            md << "| " << claim_id(*r) << ": " << md_cell(r->note) << " | " << fmt(r->published)
+               << " | " << fmt(r->ours) << " | " << r->status << " |\n";
+        md << "\n";
     }
     md_groups(res, md);
     md << "\n## Supported claim metrics\n\n";
@@ -221,12 +369,16 @@ std::string render_html(const Options& opt, const Inputs& in, const Outcome& res
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
       << "<title>bafflebench comparison report</title><style>" << kStyle
       << "</style></head><body>\n<h1>bafflebench — comparison with Zhang &amp; Huang</h1>\n"
-      << "<p>" << esc(header_note(opt, in)) << "</p>\n";
+      << "<p class=\"small\">" << esc(header_note(opt, in)) << "</p>\n";
+    html_first_screen(in, res, plots, plots_dir, h);
     html_summary(res, h);
+    html_choices_prose(in, h);
     h << "<h2 id=\"speed-against-accuracy\">Speed against accuracy</h2>\n"
       << tradeoff_html(in.trade, plots.trade_figures, plots.message);
+    h << "<h2 id=\"force-convergence\">A force that converges</h2>\n"
+      << convergence_html(in.convergence);
     html_fit(in.fit, h);
-    html_plots(plots, plots_dir, h);
+    html_plots(plots, res, plots_dir, h);
     html_groups(res, h);
     h << "<h2>Supported claim metrics</h2>\n<ul>";
     for (const auto& [m, d] : supported_metrics())
