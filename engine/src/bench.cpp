@@ -1,7 +1,11 @@
 #include "bb/engine/bench.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 
 #include "io/csv.hpp"
@@ -10,17 +14,22 @@
 namespace bb::engine {
 
 Simulation make_bench_scene(const BenchOptions& opt) {
+    if (!(opt.young > 0) || !(opt.dt >= 0) || !(opt.skin_diameters > 0) || !(opt.speed >= 0))
+        throw UserError("bench: young and skin must be > 0, dt and speed >= 0");
     MaterialTable mt;
-    // Table 1 of the paper.
-    const int grain = mt.add({"particle", 2650, 50e9, 0.12});
-    const int flume = mt.add({"flume", 2800, 71e9, 0.2});
+    // Table 1 of the paper, every modulus scaled by young / 50 GPa.
+    const double stiff = opt.young / 50e9;
+    const int grain = mt.add({"particle", 2650, opt.young, 0.12});
+    const int flume = mt.add({"flume", 2800, 71e9 * stiff, 0.2});
     mt.set_pair(grain, grain, {0.5, 0.7, 0.06});
     mt.set_pair(grain, flume, {0.5, 0.364, 0.01});
     SimulationConfig cfg;
-    cfg.dt = 1e-6;
+    cfg.dt = opt.dt > 0 ? opt.dt : 1e-6 / std::sqrt(stiff);
     const double th = opt.slope_deg * M_PI / 180;
     cfg.gravity = {9.81 * std::sin(th), 0, -9.81 * std::cos(th)};
-    cfg.skin = 0.1 * opt.diameter;
+    cfg.skin = opt.skin_diameters * opt.diameter;
+    cfg.ledger = opt.ledger;
+    cfg.adaptive_threads = opt.adaptive_threads;
     cfg.periodic_y = true;
     cfg.y_lo = -0.15;
     cfg.y_hi = 0.15;
@@ -29,11 +38,12 @@ Simulation make_bench_scene(const BenchOptions& opt) {
     Simulation sim(mt, cfg);
     sim.add_plane({0, 0, 0}, {0, 0, 1}, flume, "flume");
 
+    const Vec3 v0{opt.speed, 0, 0};
     if (!opt.from_csv.empty()) {
         csv::Table t = csv::read_file(opt.from_csv);
         for (size_t i = 0; i < t.size(); ++i)
             sim.add_particle({t.number(i, "x"), t.number(i, "y"), t.number(i, "z")},
-                             t.number(i, "radius"), grain);
+                             t.number(i, "radius"), grain, 0, v0);
         if (opt.particles > 0 && static_cast<long long>(t.size()) != opt.particles)
             throw UserError("--particles and --from disagree: the file has " +
                             std::to_string(t.size()) + " particles");
@@ -59,7 +69,7 @@ Simulation make_bench_scene(const BenchOptions& opt) {
                 sim.add_particle(
                     {(static_cast<double>(ix) + 0.5) * s,
                      -0.15 + (static_cast<double>(iy) + 0.5) * sy, r + static_cast<double>(iz) * s},
-                    r, grain);
+                    r, grain, 0, v0);
     return sim;
 }
 
@@ -98,7 +108,17 @@ BenchResult run_bench(const BenchOptions& opt) {
     r.contacts = st.contacts;
     r.pairs = st.pairs_in_list;
     r.halo_fraction = st.halo_fraction;
+    r.dt = sim.dt();
+    r.threads_used = st.threads_used;
     return r;
+}
+
+MachineLoad machine_load() {
+    MachineLoad m;
+    double l[1] = {0};
+    if (getloadavg(l, 1) == 1) m.load1 = l[0];
+    m.cores = std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+    return m;
 }
 
 }  // namespace bb::engine

@@ -44,7 +44,7 @@ void refresh_wall_slots(Particles& p, const std::vector<Wall>& walls, double ski
     const Vec3* pos = p.pos.data();
     const double* rad = p.radius.data();
     int overflow = 0;
-#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1) reduction(+ : overflow)
+#pragma omp parallel for schedule(dynamic, 256) num_threads(nthreads) if (nthreads > 1) reduction(+ : overflow)
     for (size_t i = 0; i < n; ++i) {
         int32_t ids[kWallSlots];
         Vec3 xs[kWallSlots];

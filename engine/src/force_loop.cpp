@@ -98,7 +98,10 @@ struct Kernel {
             const double r2 = dot(d, d);
             const double rs = s.r + R[j];
             if (r2 >= rs * rs) {
-                XI[k] = Vec3{};
+                // Apart: no spring. Most list pairs are apart and already zero: test, do not
+                // store (a store would dirty the cache line every step).
+                Vec3& x = XI[k];
+                if (x.x != 0 || x.y != 0 || x.z != 0) x = Vec3{};
                 continue;
             }
             contact<true>(s, j, 0, d, r2, rs, XI[k], b, fi, ti, acc, S);
@@ -176,10 +179,10 @@ struct Kernel {
         if constexpr (Rolling) {
             if (P->rolling_friction > 0) {
                 const Vec3 ri_t = rolling_torque(P->rolling_friction, cf.fn, li, WH[s.i],
-                                                 dot(WH[s.i], s.w), 1.0 / II[s.i], dt);
+                                                 dot(WH[s.i], s.w), II[s.i], dt);
                 if constexpr (Pair) {
                     const Vec3 rj_t = rolling_torque(P->rolling_friction, cf.fn, lj, WH[j],
-                                                     dot(WH[j], W[j]), 1.0 / II[j], dt);
+                                                     dot(WH[j], W[j]), II[j], dt);
                     tqi += ri_t;
                     tqj += rj_t;
                     if constexpr (Ledger) acc.pp_roll -= (dot(ri_t, s.w) + dot(rj_t, W[j])) * dt;

@@ -52,47 +52,96 @@ std::vector<int32_t> CellGrid::sort(const std::vector<int32_t>& keep, const Vec3
 
 void NeighborList::build(const CellGrid& grid, const Vec3* pos, const double* rad, size_t n,
                          double skin, const std::vector<int32_t>& perm, int nthreads) {
-    const std::vector<int64_t> old_start = std::move(row_start_);
-    const std::vector<int32_t> old_nbr = std::move(nbr_);
-    const std::vector<Vec3> old_xi = std::move(xi_);
-    const size_t old_rows = old_start.empty() ? 0 : old_start.size() - 1;
+    std::vector<int64_t> old_start = std::move(row_start_);
+    std::vector<int32_t> old_nbr = std::move(nbr_);
+    std::vector<Vec3> old_xi = std::move(xi_);
+    fill_rows(grid, pos, rad, n, skin, nthreads);
+    carry_springs(old_start, old_nbr, old_xi, perm, nthreads);
+}
 
-    // Two passes (count, fill).
+// One pass over the candidates: each thread fills the rows of a contiguous block of particles
+// into its own buffer, and the buffers are joined in block order (the rows, and the order within
+// each row, are those of a serial pass).
+void NeighborList::fill_rows(const CellGrid& grid, const Vec3* pos, const double* rad, size_t n,
+                             double skin, int nthreads) {
     row_start_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1)
-    for (size_t i = 0; i < n; ++i) {
-        int64_t cnt = 0;
-        grid.for_candidates(i, pos, rad, skin, [&](int32_t) { ++cnt; });
-        row_start_[i + 1] = cnt;
+    // More blocks than threads, taken dynamically: a thread on a free core takes over the blocks
+    // of one the scheduler has parked.
+    const int blocks = nthreads > 1 ? 8 * nthreads : 1;
+    if (blocks == 1) {
+        nbr_.clear();
+        nbr_.reserve(nbr_capacity_);
+        for (size_t i = 0; i < n; ++i) {
+            grid.for_candidates(i, pos, rad, skin, [&](int32_t j) { nbr_.push_back(j); });
+            row_start_[i + 1] = static_cast<int64_t>(nbr_.size());
+        }
+    } else {
+        block_nbr_.resize(static_cast<size_t>(blocks));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
+        for (int t = 0; t < blocks; ++t) {
+            std::vector<int32_t>& out = block_nbr_[static_cast<size_t>(t)];
+            out.clear();
+            const size_t a = n * static_cast<size_t>(t) / static_cast<size_t>(blocks);
+            const size_t b = n * static_cast<size_t>(t + 1) / static_cast<size_t>(blocks);
+            for (size_t i = a; i < b; ++i) {
+                grid.for_candidates(i, pos, rad, skin, [&](int32_t j) { out.push_back(j); });
+                row_start_[i + 1] = static_cast<int64_t>(out.size());  // within the block
+            }
+        }
+        size_t total = 0;
+        for (int t = 0; t < blocks; ++t) {
+            const size_t a = n * static_cast<size_t>(t) / static_cast<size_t>(blocks);
+            const size_t b = n * static_cast<size_t>(t + 1) / static_cast<size_t>(blocks);
+            for (size_t i = a; i < b; ++i) row_start_[i + 1] += static_cast<int64_t>(total);
+            total += block_nbr_[static_cast<size_t>(t)].size();
+        }
+        nbr_.resize(total);
+        size_t at = 0;
+        for (const std::vector<int32_t>& out : block_nbr_) {
+            std::copy(out.begin(), out.end(), nbr_.begin() + static_cast<std::ptrdiff_t>(at));
+            at += out.size();
+        }
     }
-    for (size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-    nbr_.assign(static_cast<size_t>(row_start_[n]), 0);
-    xi_.assign(static_cast<size_t>(row_start_[n]), Vec3{});
-#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1)
-    for (size_t i = 0; i < n; ++i) {
-        int64_t k = row_start_[i];
-        grid.for_candidates(i, pos, rad, skin,
-                            [&](int32_t j) { nbr_[static_cast<size_t>(k++)] = j; });
-        // Carry the tangential springs over (looked up by old slots; the pair may have been
-        // stored in the partner's row, from its side: then the spring changes sign).
-        const size_t oi = static_cast<size_t>(perm[i]);
-        for (int64_t kk = row_start_[i]; kk < row_start_[i + 1]; ++kk) {
-            const size_t oj =
-                static_cast<size_t>(perm[static_cast<size_t>(nbr_[static_cast<size_t>(kk)])]);
-            bool found = false;
-            if (oi < old_rows)
-                for (int64_t q = old_start[oi]; q < old_start[oi + 1]; ++q)
-                    if (static_cast<size_t>(old_nbr[static_cast<size_t>(q)]) == oj) {
-                        xi_[static_cast<size_t>(kk)] = old_xi[static_cast<size_t>(q)];
-                        found = true;
-                        break;
-                    }
-            if (!found && oj < old_rows)
-                for (int64_t q = old_start[oj]; q < old_start[oj + 1]; ++q)
-                    if (static_cast<size_t>(old_nbr[static_cast<size_t>(q)]) == oi) {
-                        xi_[static_cast<size_t>(kk)] = -old_xi[static_cast<size_t>(q)];
-                        break;
-                    }
+    nbr_capacity_ = std::max(nbr_capacity_, nbr_.size() + nbr_.size() / 8);
+    xi_.assign(nbr_.size(), Vec3{});
+}
+
+// Carries the springs of the previous list over. Only a pair in contact at the last force
+// evaluation has a spring (the force loop zeroes it when a pair separates), so the old list's
+// non-zero springs are moved to their pairs' places in the new rows: old slots a < b (row a)
+// become new slots na = inv(a), nb = inv(b); the pair now lives in row min(na, nb), and seen from
+// the other side (na > nb) its spring changes sign.
+void NeighborList::carry_springs(const std::vector<int64_t>& old_start,
+                                 const std::vector<int32_t>& old_nbr,
+                                 const std::vector<Vec3>& old_xi, const std::vector<int32_t>& perm,
+                                 int nthreads) {
+    const size_t old_rows = old_start.empty() ? 0 : old_start.size() - 1;
+    if (old_rows == 0) return;
+    // Old slot -> new slot (-1: deleted at the outlet).
+    inv_.assign(old_rows, -1);
+    for (size_t i = 0; i < perm.size(); ++i)
+        if (static_cast<size_t>(perm[i]) < old_rows)
+            inv_[static_cast<size_t>(perm[i])] = static_cast<int32_t>(i);
+    const int32_t* inv = inv_.data();
+    const int64_t* rs = row_start_.data();
+    const int32_t* nb = nbr_.data();
+    Vec3* xi = xi_.data();
+    // Every old pair maps to its own new place: the writes never collide.
+#pragma omp parallel for schedule(dynamic, 256) num_threads(nthreads) if (nthreads > 1)
+    for (size_t a = 0; a < old_rows; ++a) {
+        const int32_t na = inv[a];
+        if (na < 0) continue;
+        for (int64_t q = old_start[a]; q < old_start[a + 1]; ++q) {
+            const Vec3& s = old_xi[static_cast<size_t>(q)];
+            if (s.x == 0 && s.y == 0 && s.z == 0) continue;
+            const int32_t nbb = inv[old_nbr[static_cast<size_t>(q)]];
+            if (nbb < 0) continue;
+            const int32_t row = std::min(na, nbb), partner = std::max(na, nbb);
+            for (int64_t k = rs[row]; k < rs[row + 1]; ++k)
+                if (nb[k] == partner) {
+                    xi[k] = na < nbb ? s : -s;
+                    break;
+                }
         }
     }
 }

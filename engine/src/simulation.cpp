@@ -213,9 +213,8 @@ void Simulation::rebuild() {
     p_.permute(perm);
     std::fill(p_.leaving.begin(), p_.leaving.end(), 0);
     forces_.set_chunks(n);
-    const int nthreads = thread_count();
-    list_.build(grid_, p_.pos.data(), p_.radius.data(), n, cfg_.skin, perm, nthreads);
-    refresh_wall_slots(p_, walls_, cfg_.skin, nthreads);
+    list_.build(grid_, p_.pos.data(), p_.radius.data(), n, cfg_.skin, perm, threads_now_);
+    refresh_wall_slots(p_, walls_, cfg_.skin, threads_now_);
     std::copy(p_.pos.begin(), p_.pos.end(), p_.pos_at_build.begin());
     for (Wall& w : walls_) w.moved = Vec3{};
     stats_.rebuilds++;
@@ -228,8 +227,8 @@ void Simulation::rebuild() {
 // ---------------------------------------------------------------------------------------------
 // Forces, integration, the step.
 void Simulation::dispatch_forces() {
-    const ForceInputs in{p_,         list_,    walls_,      mats_,         cfg_.dt,
-                         periodic(), rolling_, cfg_.ledger, thread_count()};
+    const ForceInputs in{p_,         list_,    walls_,      mats_,       cfg_.dt,
+                         periodic(), rolling_, cfg_.ledger, threads_now_};
     const ForceSummary s = forces_.run<HertzMindlin>(in, loads_, ledger_);
     stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, s.max_overlap);
     stats_.contacts = s.contacts;
@@ -241,11 +240,15 @@ void Simulation::step(long long nsteps) {
     // zero (a run starts without contact forces evaluated).
     if (!dt_checked_) check_dt();
     const bool watch_energy = cfg_.ledger && cfg_.max_energy_growth > 0;
+    bool kick_due = false;  // this step's second half kick is deferred into the next kick_drift
     for (long long s = 0; s < nsteps; ++s) {
+        guard_.configure(thread_count(), cfg_.adaptive_threads);
+        threads_now_ = guard_.threads();
         auto t0 = Clock::now();
-        const int nthreads = thread_count();
-        const DriftReport d =
-            kick_drift(p_, {cfg_.dt, cfg_.gravity, rolling_, cfg_.outlet, cfg_.outlet_x, nthreads});
+        DriftOptions drift{cfg_.dt,     cfg_.gravity,  rolling_,
+                           cfg_.outlet, cfg_.outlet_x, threads_now_};
+        drift.finish_half_kick = kick_due;
+        const DriftReport d = kick_drift(p_, drift);
         if (d.bad) throw_non_finite("state");
         const double half_skin = 0.5 * cfg_.skin;
         if (d.max_disp2 > half_skin * half_skin) need_rebuild_ = true;
@@ -255,14 +258,28 @@ void Simulation::step(long long nsteps) {
             (steps_since_build_ >= 200 || d.leaving * 100 > static_cast<long long>(p_.size())))
             need_rebuild_ = true;
         if (moving_walls_) move_walls();
-        stats_.time_integrate += seconds_since(t0);
+        double timed = seconds_since(t0);
+        stats_.time_integrate += timed;
+        const bool rebuilt = need_rebuild_;
         if (need_rebuild_) rebuild();
         t0 = Clock::now();
         dispatch_forces();
         const auto t1 = Clock::now();
         stats_.time_force += std::chrono::duration<double>(t1 - t0).count();
-        half_kick(p_, cfg_.dt, cfg_.gravity, thread_count());
-        stats_.time_integrate += seconds_since(t1);
+        // The second half kick waits for the next step's kick_drift unless this is the last
+        // step, the energy is checked now (it needs the full-step velocities) or a watchdog is
+        // about to stop the run (it leaves the state complete).
+        const bool check_now = watch_energy && (!energy_ref_set_ || steps_since_energy_check_ + 1 >=
+                                                                        energy_check_every_);
+        const bool stopping =
+            cfg_.max_overlap_ratio > 0 && stats_.max_overlap_ratio > cfg_.max_overlap_ratio;
+        kick_due = s + 1 < nsteps && !check_now && !stopping;
+        if (!kick_due) half_kick(p_, cfg_.dt, cfg_.gravity, threads_now_);
+        const double rest = seconds_since(t1);
+        stats_.time_integrate += rest;
+        timed += std::chrono::duration<double>(t1 - t0).count() + rest;
+        guard_.step_done(timed, rebuilt);
+        stats_.threads_used = threads_now_;
         time_ += cfg_.dt;
         ++steps_since_build_;
         stats_.steps++;

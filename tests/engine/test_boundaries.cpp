@@ -174,6 +174,7 @@ TEST(Threads, OneAndTwoThreadsBitwiseIdentical) {
         cfg.y_hi = 0.03;
         cfg.threads = threads;
         cfg.parallel_min_particles = 0;  // small scenes run serially by default: force threads
+        cfg.adaptive_threads = false;    // and every step on 2 (not the guard's choice)
         cfg.ledger = true;
         cfg.skin = 1e-3;
         MaterialTable mt;

@@ -1,7 +1,10 @@
 #pragma once
 // The standard dense-chute benchmark scene (issue: engine speed): ≈29,000 spheres of 10 mm (40 kg)
 // at rest as a block on the base plane, θ = 35°, y periodic at 0.3 m, open in x, Table 1
-// materials, Δt = 1e-6 s, skin 0.1 d.
+// materials, Δt = 1e-6 s, skin 0.1 d. The options soften the materials (with Δt stretched to keep
+// the paper's Δt/T_R, as the experiments' fidelity profiles do), widen the skin, launch the block
+// down the slope (so that neighbour rebuilds come as often as in a flowing run) and switch the
+// energy ledger on: `--young 5e7 --skin 0.4 --speed 4 --ledger` is a quick-profile run's load.
 #include <string>
 
 #include "bb/engine/simulation.hpp"
@@ -15,6 +18,12 @@ struct BenchOptions {
     std::string from_csv;  // id,x,y,z,radius (m); overrides the generated block
     double diameter = 0.010;
     double slope_deg = 35;
+    double young = 50e9;  // particle Young's modulus (Pa); the flume's scales with it
+    double dt = 0;        // 0: 1e-6 s · sqrt(50 GPa / young) (the paper's Δt/T_R)
+    double skin_diameters = 0.1;
+    double speed = 0;  // initial downslope speed of every sphere (m/s)
+    bool ledger = false;
+    bool adaptive_threads = true;  // the thread guard (SimulationConfig::adaptive_threads)
 };
 
 // Builds the scene (particles at rest, walls, periodic y, gravity at θ).
@@ -30,7 +39,18 @@ struct BenchResult {
     double share_force = 0, share_neighbor = 0, share_integrate = 0;
     long long rebuilds = 0, contacts = 0, pairs = 0;
     double halo_fraction = 0;
+    double dt = 0;
+    int threads_used = 1;  // the thread guard's choice at the end
 };
+
+// The machine's 1-minute load average and core count; busy when other work keeps the cores
+// occupied (load average at least the number of cores), so that wall-clock rates mislead.
+struct MachineLoad {
+    double load1 = 0;
+    int cores = 1;
+    bool busy() const { return load1 >= cores; }
+};
+MachineLoad machine_load();
 
 BenchResult run_bench(const BenchOptions& opt);
 

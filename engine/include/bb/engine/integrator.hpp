@@ -15,6 +15,9 @@ struct DriftOptions {
     bool outlet = false;   // mark particles past x = outlet_x as leaving
     double outlet_x = 0;
     int threads = 1;
+    // First apply the previous step's second half kick (deferred: one pass over the particles
+    // instead of two when steps follow each other).
+    bool finish_half_kick = false;
 };
 
 struct DriftReport {
@@ -23,7 +26,7 @@ struct DriftReport {
     long long bad = 0;      // particles with a non-finite displacement
 };
 
-// v += (F/m + g) Δt/2, ω += τ/I Δt/2, x += v Δt.
+// v += (F/m + g) Δt/2, ω += τ/I Δt/2, x += v Δt (after the deferred half kick, if asked).
 DriftReport kick_drift(Particles& p, const DriftOptions& opt);
 // v += (F/m + g) Δt/2, ω += τ/I Δt/2.
 void half_kick(Particles& p, double dt, const Vec3& gravity, int threads);

@@ -59,10 +59,19 @@ class NeighborList {
     const std::vector<Vec3>& springs() const { return xi_; }
 
   private:
-    friend struct StateAccess;        // checkpoints (checkpoint.cpp)
+    friend struct StateAccess;  // checkpoints (checkpoint.cpp)
+    void fill_rows(const CellGrid& grid, const Vec3* pos, const double* rad, size_t n, double skin,
+                   int nthreads);
+    void carry_springs(const std::vector<int64_t>& old_start, const std::vector<int32_t>& old_nbr,
+                       const std::vector<Vec3>& old_xi, const std::vector<int32_t>& perm,
+                       int nthreads);
     std::vector<int64_t> row_start_;  // CSR: row i is nbr_[row_start_[i] .. row_start_[i+1])
     std::vector<int32_t> nbr_;
     std::vector<Vec3> xi_;
+    // Scratch of the build, kept to spare allocations.
+    std::vector<std::vector<int32_t>> block_nbr_;
+    std::vector<int32_t> inv_;
+    size_t nbr_capacity_ = 0;
 };
 
 template <class Emit>

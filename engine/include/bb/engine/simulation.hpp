@@ -18,6 +18,7 @@
 #include "bb/engine/materials.hpp"
 #include "bb/engine/neighbor_list.hpp"
 #include "bb/engine/particles.hpp"
+#include "bb/engine/thread_guard.hpp"
 #include "bb/engine/vec3.hpp"
 #include "bb/engine/walls.hpp"
 
@@ -56,6 +57,10 @@ struct SimulationConfig {
     int threads = 0;                      // 0: OpenMP default
     // Scenes with fewer particles run on one thread (results are identical either way).
     int parallel_min_particles = 2048;
+    // `threads` is the most a step uses: the guard (thread_guard.hpp) times one thread against
+    // all now and then and runs on the faster (results are identical either way). Off: always
+    // `threads`.
+    bool adaptive_threads = true;
 };
 
 struct RunStats {
@@ -66,6 +71,7 @@ struct RunStats {
     double max_overlap_ratio = 0;  // max δ / min(R_i, R_j) over the run
     double halo_fraction = 0;      // share of pair contributions buffered across chunks (last step)
     long long pairs_in_list = 0, contacts = 0;
+    int threads_used = 1;  // threads of the last step
 };
 
 class Simulation {
@@ -176,7 +182,8 @@ class Simulation {
     [[noreturn]] void throw_non_finite(const char* what) const;
     void check_energy();
     std::string watchdog_prefix() const;
-    int thread_count() const;
+    int thread_count() const;  // the most a step of this scene may use
+    int threads_now_ = 1;      // what this step uses (the guard's choice)
     int add_wall(Wall w, int material, const std::string& tag);
 
     MaterialTable mats_;
@@ -201,6 +208,7 @@ class Simulation {
     CellGrid grid_;
     NeighborList list_;
     ForceLoop forces_;
+    ThreadGuard guard_;
     std::vector<RemovedParticle> removed_;
 };
 
