@@ -136,6 +136,7 @@ struct StateAccess {
         io.vec(p.torque);
         io.vec(p.omega_hat);
         io.vec(p.pos_at_build);
+        io.vec(p.pos_at_walls);
         io.vec(p.radius);
         io.vec(p.inv_radius);
         io.vec(p.mass);
@@ -190,6 +191,8 @@ struct StateAccess {
         io.pod(s.time_);
         io.pod(s.next_id_);
         io.pod(s.need_rebuild_);
+        io.pod(s.need_wall_slots_);
+        io.pod(s.shift_);
         io.pod(s.dt_checked_);
         io.pod(s.energy_ref_set_);
         io.pod(s.energy_ref_);
@@ -257,10 +260,10 @@ void StateAccess::check(const Simulation& s) {
     const Particles& p = s.p_;
     const size_t n = p.size(), nw = s.walls_.size();
     const std::vector<size_t> sizes = {
-        p.vel.size(),       p.omega.size(),        p.force.size(),       p.torque.size(),
-        p.omega_hat.size(), p.pos_at_build.size(), p.radius.size(),      p.inv_radius.size(),
-        p.mass.size(),      p.inv_mass.size(),     p.inv_inertia.size(), p.material.size(),
-        p.species.size(),   p.id.size(),           p.leaving.size()};
+        p.vel.size(),        p.omega.size(),        p.force.size(),        p.torque.size(),
+        p.omega_hat.size(),  p.pos_at_build.size(), p.pos_at_walls.size(), p.radius.size(),
+        p.inv_radius.size(), p.mass.size(),         p.inv_mass.size(),     p.inv_inertia.size(),
+        p.material.size(),   p.species.size(),      p.id.size(),           p.leaving.size()};
     for (size_t k : sizes)
         if (k != n) bad_state("corrupt particle arrays");
     if (p.wall_id.size() != n * kWallSlots || p.wall_xi.size() != n * kWallSlots ||

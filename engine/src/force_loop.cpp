@@ -98,10 +98,7 @@ struct Kernel {
             const double r2 = dot(d, d);
             const double rs = s.r + R[j];
             if (r2 >= rs * rs) {
-                // Apart: no spring. Most list pairs are apart and already zero: test, do not
-                // store (a store would dirty the cache line every step).
-                Vec3& x = XI[k];
-                if (x.x != 0 || x.y != 0 || x.z != 0) x = Vec3{};
+                XI[k] = Vec3{};  // apart: no spring
                 continue;
             }
             contact<true>(s, j, 0, d, r2, rs, XI[k], b, fi, ti, acc, S);
@@ -220,8 +217,13 @@ struct Kernel {
         }
     }
 
-    // Every contact of the particles in slots [a, b).
-    void chunk(size_t a, size_t b, ForceLoop::ChunkScratch& S) const {
+    // Every contact of the particles in slots [a, b). Static, with the kernel by value: its
+    // restrict-qualified views are then known not to alias (member access through `this`
+    // would be reloaded after every store).
+    static void chunk(const Kernel k, size_t a, size_t b, ForceLoop::ChunkScratch& S) {
+        k.chunk_body(a, b, S);
+    }
+    [[gnu::always_inline]] void chunk_body(size_t a, size_t b, ForceLoop::ChunkScratch& S) const {
         for (size_t i = a; i < b; ++i) {
             F[i] = Vec3{};
             T[i] = Vec3{};
@@ -264,7 +266,8 @@ void ForceLoop::evaluate(const ForceInputs& in, size_t ncls) {
             S.diss_r.assign(ncls, 0.0);
             S.elastic = 0;
         }
-        k.chunk(chunk_begin_[static_cast<size_t>(c)], chunk_begin_[static_cast<size_t>(c) + 1], S);
+        Kernel<Law, Periodic, Rolling, Ledger>::chunk(k, chunk_begin_[static_cast<size_t>(c)],
+                                                      chunk_begin_[static_cast<size_t>(c) + 1], S);
     }
 }
 

@@ -34,10 +34,12 @@ DriftReport kick_drift_impl(Particles& p, const DriftOptions& opt) {
     const bool outlet = opt.outlet;
     const double xout = opt.outlet_x;
     const bool rolling = opt.rolling;
-    double maxd2 = 0;
+    const Vec3 u = opt.shift;
+    double maxr2 = 0, maxw2 = 0;
+    double lox = 1e300, loy = 1e300, loz = 1e300, hix = -1e300, hiy = -1e300, hiz = -1e300;
     long long leaving = 0, bad = 0;
-#pragma omp parallel for schedule(dynamic, kBlock) num_threads(nthreads) if (nthreads > 1) reduction(max : maxd2) \
-    reduction(+ : leaving, bad)
+#pragma omp parallel for schedule(dynamic, kBlock) num_threads(nthreads) if (nthreads > 1) \
+    reduction(max : maxr2, maxw2, hix, hiy, hiz) reduction(min : lox, loy, loz) reduction(+ : leaving, bad)
     for (size_t i = 0; i < n; ++i) {
         Vec3 v0 = p.vel[i], w0 = p.omega[i];
         if constexpr (Finish) {
@@ -56,16 +58,32 @@ DriftReport kick_drift_impl(Particles& p, const DriftOptions& opt) {
         Vec3 x = p.pos[i] + v * dt;
         p.pos[i] = x;
         const Vec3 d = x - p.pos_at_build[i];
-        const double d2 = dot(d, d);
-        if (!(d2 <= 1e300)) ++bad;  // NaN or inf
-        maxd2 = std::max(maxd2, d2);
+        const Vec3 r = d - u;
+        const double r2 = dot(r, r);
+        if (!(r2 <= 1e300)) ++bad;  // NaN or inf
+        maxr2 = std::max(maxr2, r2);
+        const Vec3 dw = x - p.pos_at_walls[i];
+        maxw2 = std::max(maxw2, dot(dw, dw));
+        lox = std::min(lox, d.x);
+        loy = std::min(loy, d.y);
+        loz = std::min(loz, d.z);
+        hix = std::max(hix, d.x);
+        hiy = std::max(hiy, d.y);
+        hiz = std::max(hiz, d.z);
         // The outlet's test rides on this pass (the particle was just moved).
         if (outlet && x.x > xout) {
             p.leaving[i] = 1;
             ++leaving;
         }
     }
-    return {maxd2, leaving, bad};
+    DriftReport r;
+    r.max_rel2 = maxr2;
+    r.max_wall2 = maxw2;
+    r.disp_lo = Vec3{lox, loy, loz};
+    r.disp_hi = Vec3{hix, hiy, hiz};
+    r.leaving = leaving;
+    r.bad = bad;
+    return r;
 }
 
 }  // namespace

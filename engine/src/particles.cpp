@@ -10,6 +10,7 @@ void Particles::resize(size_t n) {
     torque.resize(n);
     omega_hat.resize(n);
     pos_at_build.resize(n);
+    pos_at_walls.resize(n);
     radius.resize(n);
     inv_radius.resize(n);
     mass.resize(n);
@@ -49,6 +50,7 @@ void Particles::permute(const std::vector<int32_t>& perm) {
     gather(torque, perm);
     gather(omega_hat, perm);
     gather(pos_at_build, perm);
+    gather(pos_at_walls, perm);
     gather(radius, perm);
     gather(inv_radius, perm);
     gather(mass, perm);

@@ -62,6 +62,7 @@ int64_t Simulation::add_particle(const Vec3& pos, double radius, int material, i
     p_.species[i] = species;
     p_.id[i] = next_id_;
     p_.pos_at_build[i] = pos;
+    p_.pos_at_walls[i] = pos;
     max_radius_ = std::max(max_radius_, radius);
     need_rebuild_ = true;
     dt_checked_ = false;
@@ -133,9 +134,9 @@ void Simulation::move_walls() {
     for (Wall& w : walls_) {
         if (!w.active || !w.moving()) continue;
         w.translate(w.velocity * cfg_.dt);
-        // A particle may move half the skin before a rebuild and the wall the other half: a
-        // contact that can start before the next build is then always in a wall slot.
-        if (w.moved_distance() > half_skin) need_rebuild_ = true;
+        // A particle may move half the skin before its wall slots are refreshed and the wall
+        // the other half: a contact that can start before then is always in a wall slot.
+        if (w.moved_distance() > half_skin) need_wall_slots_ = true;
     }
 }
 
@@ -216,11 +217,34 @@ void Simulation::rebuild() {
     list_.build(grid_, p_.pos.data(), p_.radius.data(), n, cfg_.skin, perm, threads_now_);
     refresh_wall_slots(p_, walls_, cfg_.skin, threads_now_);
     std::copy(p_.pos.begin(), p_.pos.end(), p_.pos_at_build.begin());
+    std::copy(p_.pos.begin(), p_.pos.end(), p_.pos_at_walls.begin());
     for (Wall& w : walls_) w.moved = Vec3{};
+    shift_ = Vec3{};
+    need_wall_slots_ = false;
     stats_.rebuilds++;
     stats_.pairs_in_list = static_cast<long long>(list_.pairs());
     need_rebuild_ = false;
     steps_since_build_ = 0;
+    stats_.time_neighbor += seconds_since(t0);
+}
+
+// Between neighbour builds the wall slots follow the particles' absolute motion (the pair list
+// only their relative motion): refresh them, wrapping the periodic direction on the way (the
+// build positions move with the particles, so the skin check does not see the wrap).
+void Simulation::refresh_walls() {
+    const auto t0 = Clock::now();
+    const PeriodicY per = periodic();
+    if (per.on)
+        for (size_t i = 0; i < p_.size(); ++i) {
+            const Vec3 w = per.wrap(p_.pos[i]);
+            p_.pos_at_build[i].y += w.y - p_.pos[i].y;
+            p_.pos[i] = w;
+        }
+    refresh_wall_slots(p_, walls_, cfg_.skin, threads_now_);
+    std::copy(p_.pos.begin(), p_.pos.end(), p_.pos_at_walls.begin());
+    for (Wall& w : walls_) w.moved = Vec3{};
+    need_wall_slots_ = false;
+    stats_.wall_refreshes++;
     stats_.time_neighbor += seconds_since(t0);
 }
 
@@ -245,13 +269,25 @@ void Simulation::step(long long nsteps) {
         guard_.configure(thread_count(), cfg_.adaptive_threads);
         threads_now_ = guard_.threads();
         auto t0 = Clock::now();
-        DriftOptions drift{cfg_.dt,     cfg_.gravity,  rolling_,
-                           cfg_.outlet, cfg_.outlet_x, threads_now_};
+        DriftOptions drift;
+        drift.dt = cfg_.dt;
+        drift.gravity = cfg_.gravity;
+        drift.rolling = rolling_;
+        drift.outlet = cfg_.outlet;
+        drift.outlet_x = cfg_.outlet_x;
+        drift.threads = threads_now_;
         drift.finish_half_kick = kick_due;
+        drift.shift = shift_;
         const DriftReport d = kick_drift(p_, drift);
         if (d.bad) throw_non_finite("state");
+        // The pair list holds while every pair's separation has changed by less than the skin:
+        // |Δx_i − u| ≤ skin/2 for all i, with u any common displacement (the midpoint of the
+        // last step's range, so a flow moving as a whole does not rebuild). The wall slots hold
+        // while every particle has moved less than half the skin.
         const double half_skin = 0.5 * cfg_.skin;
-        if (d.max_disp2 > half_skin * half_skin) need_rebuild_ = true;
+        if (d.max_rel2 > half_skin * half_skin) need_rebuild_ = true;
+        if (d.max_wall2 > half_skin * half_skin) need_wall_slots_ = true;
+        if (p_.size() > 0) shift_ = (d.disp_lo + d.disp_hi) * 0.5;
         // Deleting at once would rebuild every step while the flow drains; a particle past the
         // outlet is in free flight beyond the flume, so deferring its deletion changes nothing.
         if (d.leaving > 0 &&
@@ -261,7 +297,11 @@ void Simulation::step(long long nsteps) {
         double timed = seconds_since(t0);
         stats_.time_integrate += timed;
         const bool rebuilt = need_rebuild_;
-        if (need_rebuild_) rebuild();
+        if (need_rebuild_) {
+            rebuild();
+        } else if (need_wall_slots_) {
+            refresh_walls();
+        }
         t0 = Clock::now();
         dispatch_forces();
         const auto t1 = Clock::now();

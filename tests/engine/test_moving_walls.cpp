@@ -149,10 +149,11 @@ TEST(MovingWall, ArrivingWallStrikesASphereBeyondTheSkin) {
         const double m = sphere_mass(kR);
         const auto& led = sim.ledger();
         const bb::engine::Wall& wall = sim.walls()[static_cast<size_t>(w)];
-        std::printf("[arriving %s] v/2V = %.6f, W/(2mV²) = %.6f, rebuilds %lld\n",
+        const long long refreshes = sim.stats().rebuilds + sim.stats().wall_refreshes;
+        std::printf("[arriving %s] v/2V = %.6f, W/(2mV²) = %.6f, wall-slot refreshes %lld\n",
                     box ? "box" : "plane", p.vel[0].x / (2 * V), led.wall_work / (2 * m * V * V),
-                    sim.stats().rebuilds);
-        EXPECT_GT(sim.stats().rebuilds, 10);  // ≥ one per half skin of wall travel
+                    refreshes);
+        EXPECT_GE(refreshes, 20);  // ≥ one per half skin of wall travel (10 skins)
         // Elastic rebound in the wall frame, the bound of ElasticImpact: (ωΔt)².
         EXPECT_NEAR(p.vel[0].x, 2 * V, wh * wh * 2 * V);
         EXPECT_EQ(p.vel[0].y, 0.0);

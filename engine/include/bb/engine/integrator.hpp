@@ -18,10 +18,16 @@ struct DriftOptions {
     // First apply the previous step's second half kick (deferred: one pass over the particles
     // instead of two when steps follow each other).
     bool finish_half_kick = false;
+    // The common displacement u the pair list's skin check subtracts (see DriftReport).
+    Vec3 shift;
 };
 
 struct DriftReport {
-    double max_disp2 = 0;   // largest squared displacement since the last neighbour build
+    // Largest |Δx − u|² over the particles, Δx the displacement since the last neighbour build
+    // and u = DriftOptions::shift: every pair's separation has changed by at most twice its root.
+    double max_rel2 = 0;
+    double max_wall2 = 0;   // largest squared displacement since the last wall-slot refresh
+    Vec3 disp_lo, disp_hi;  // per-component range of Δx (for the next step's u)
     long long leaving = 0;  // particles past the outlet
     long long bad = 0;      // particles with a non-finite displacement
 };

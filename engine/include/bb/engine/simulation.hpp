@@ -66,7 +66,8 @@ struct SimulationConfig {
 struct RunStats {
     long long steps = 0;
     double particle_steps = 0;
-    long long rebuilds = 0;
+    long long rebuilds = 0;        // neighbour builds
+    long long wall_refreshes = 0;  // wall-slot refreshes between them
     double time_force = 0, time_neighbor = 0, time_integrate = 0;  // seconds
     double max_overlap_ratio = 0;  // max δ / min(R_i, R_j) over the run
     double halo_fraction = 0;      // share of pair contributions buffered across chunks (last step)
@@ -173,6 +174,7 @@ class Simulation {
     // Steps of rebuild(): the particles that stay, wrapped, with their bounding box.
     std::vector<int32_t> keep_and_wrap(Vec3& lo, Vec3& hi, double& rmax);
     void move_walls();
+    void refresh_walls();     // wall slots only (and the periodic wrap)
     void note_wall_motion();  // sets moving_walls_
     PeriodicY periodic() const { return {cfg_.periodic_y, cfg_.y_lo, cfg_.y_hi}; }
     // Watchdogs (watchdogs.cpp).
@@ -196,6 +198,8 @@ class Simulation {
     double time_ = 0;
     int64_t next_id_ = 0;
     bool need_rebuild_ = true;
+    bool need_wall_slots_ = false;  // the wall slots need refreshing (the pair list does not)
+    Vec3 shift_;                    // the skin check's common displacement u (integrator.hpp)
     bool dt_checked_ = false;
     bool energy_ref_set_ = false;
     double energy_ref_ = 0;  // E_0 of the energy watchdog
