@@ -98,7 +98,7 @@ struct Kernel {
             const double r2 = dot(d, d);
             const double rs = s.r + R[j];
             if (r2 >= rs * rs) {
-                XI[k] = Vec3{};
+                XI[k] = Vec3{};  // apart: no spring
                 continue;
             }
             contact<true>(s, j, 0, d, r2, rs, XI[k], b, fi, ti, acc, S);
@@ -176,10 +176,10 @@ struct Kernel {
         if constexpr (Rolling) {
             if (P->rolling_friction > 0) {
                 const Vec3 ri_t = rolling_torque(P->rolling_friction, cf.fn, li, WH[s.i],
-                                                 dot(WH[s.i], s.w), 1.0 / II[s.i], dt);
+                                                 dot(WH[s.i], s.w), II[s.i], dt);
                 if constexpr (Pair) {
                     const Vec3 rj_t = rolling_torque(P->rolling_friction, cf.fn, lj, WH[j],
-                                                     dot(WH[j], W[j]), 1.0 / II[j], dt);
+                                                     dot(WH[j], W[j]), II[j], dt);
                     tqi += ri_t;
                     tqj += rj_t;
                     if constexpr (Ledger) acc.pp_roll -= (dot(ri_t, s.w) + dot(rj_t, W[j])) * dt;
@@ -217,8 +217,13 @@ struct Kernel {
         }
     }
 
-    // Every contact of the particles in slots [a, b).
-    void chunk(size_t a, size_t b, ForceLoop::ChunkScratch& S) const {
+    // Every contact of the particles in slots [a, b). Static, with the kernel by value: its
+    // restrict-qualified views are then known not to alias (member access through `this`
+    // would be reloaded after every store).
+    static void chunk(const Kernel k, size_t a, size_t b, ForceLoop::ChunkScratch& S) {
+        k.chunk_body(a, b, S);
+    }
+    [[gnu::always_inline]] void chunk_body(size_t a, size_t b, ForceLoop::ChunkScratch& S) const {
         for (size_t i = a; i < b; ++i) {
             F[i] = Vec3{};
             T[i] = Vec3{};
@@ -261,7 +266,8 @@ void ForceLoop::evaluate(const ForceInputs& in, size_t ncls) {
             S.diss_r.assign(ncls, 0.0);
             S.elastic = 0;
         }
-        k.chunk(chunk_begin_[static_cast<size_t>(c)], chunk_begin_[static_cast<size_t>(c) + 1], S);
+        Kernel<Law, Periodic, Rolling, Ledger>::chunk(k, chunk_begin_[static_cast<size_t>(c)],
+                                                      chunk_begin_[static_cast<size_t>(c) + 1], S);
     }
 }
 

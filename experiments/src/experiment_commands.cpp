@@ -154,6 +154,7 @@ void register_experiment_commands(CLI::App& app) {
     sweep->add_option("--partition", so->partition, "Slurm partition (with --slurm)");
     sweep->add_option("--time-limit", so->time_limit, "Slurm time limit per task (with --slurm)");
     add_run_options(sweep, so->run);
+    sweep->get_option("--threads")->description("threads per case (the same as --threads-per-job)");
     sweep->callback([so, sweep]() {
         SweepOptions o = *so;
         // --threads (a run option) means threads per case here, as --threads-per-job does.
@@ -310,8 +311,13 @@ void register_experiment_commands(CLI::App& app) {
                 const Job& j = queue[it->second];
                 running.erase(it);
                 const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
-                failed += !ok;
-                std::printf("  %s %s / %s\n", ok ? "finished" : "FAILED (see its log)",
+                // Another trade study's child holds the rung's log: it is running there.
+                const bool busy = WIFEXITED(st) && WEXITSTATUS(st) == kLogBusy;
+                failed += !ok && !busy;
+                std::printf("  %s %s / %s\n",
+                            ok     ? "finished"
+                            : busy ? "skipped (running elsewhere)"
+                                   : "FAILED (see its log)",
                             j.c->name.c_str(), j.r->name.c_str());
                 std::fflush(stdout);
             }

@@ -18,6 +18,7 @@
 #include "bb/engine/materials.hpp"
 #include "bb/engine/neighbor_list.hpp"
 #include "bb/engine/particles.hpp"
+#include "bb/engine/thread_guard.hpp"
 #include "bb/engine/vec3.hpp"
 #include "bb/engine/walls.hpp"
 
@@ -56,16 +57,22 @@ struct SimulationConfig {
     int threads = 0;                      // 0: OpenMP default
     // Scenes with fewer particles run on one thread (results are identical either way).
     int parallel_min_particles = 2048;
+    // `threads` is the most a step uses: the guard (thread_guard.hpp) times one thread against
+    // all now and then and runs on the faster (results are identical either way). Off: always
+    // `threads`.
+    bool adaptive_threads = true;
 };
 
 struct RunStats {
     long long steps = 0;
     double particle_steps = 0;
-    long long rebuilds = 0;
+    long long rebuilds = 0;        // neighbour builds
+    long long wall_refreshes = 0;  // wall-slot refreshes between them
     double time_force = 0, time_neighbor = 0, time_integrate = 0;  // seconds
     double max_overlap_ratio = 0;  // max δ / min(R_i, R_j) over the run
     double halo_fraction = 0;      // share of pair contributions buffered across chunks (last step)
     long long pairs_in_list = 0, contacts = 0;
+    int threads_used = 1;  // threads of the last step
 };
 
 class Simulation {
@@ -167,6 +174,7 @@ class Simulation {
     // Steps of rebuild(): the particles that stay, wrapped, with their bounding box.
     std::vector<int32_t> keep_and_wrap(Vec3& lo, Vec3& hi, double& rmax);
     void move_walls();
+    void refresh_walls();     // wall slots only (and the periodic wrap)
     void note_wall_motion();  // sets moving_walls_
     PeriodicY periodic() const { return {cfg_.periodic_y, cfg_.y_lo, cfg_.y_hi}; }
     // Watchdogs (watchdogs.cpp).
@@ -176,7 +184,8 @@ class Simulation {
     [[noreturn]] void throw_non_finite(const char* what) const;
     void check_energy();
     std::string watchdog_prefix() const;
-    int thread_count() const;
+    int thread_count() const;  // the most a step of this scene may use
+    int threads_now_ = 1;      // what this step uses (the guard's choice)
     int add_wall(Wall w, int material, const std::string& tag);
 
     MaterialTable mats_;
@@ -189,6 +198,8 @@ class Simulation {
     double time_ = 0;
     int64_t next_id_ = 0;
     bool need_rebuild_ = true;
+    bool need_wall_slots_ = false;  // the wall slots need refreshing (the pair list does not)
+    Vec3 shift_;                    // the skin check's common displacement u (integrator.hpp)
     bool dt_checked_ = false;
     bool energy_ref_set_ = false;
     double energy_ref_ = 0;  // E_0 of the energy watchdog
@@ -201,6 +212,7 @@ class Simulation {
     CellGrid grid_;
     NeighborList list_;
     ForceLoop forces_;
+    ThreadGuard guard_;
     std::vector<RemovedParticle> removed_;
 };
 
