@@ -145,8 +145,10 @@ std::vector<Conditions::Line> Conditions::lines() const {
     }
     l.push_back({"Fidelity", fidelity.text() + (measured.empty() ? "" : " — " + measured),
                  !fidelity.agree()});
-    l.push_back(
-        {"Force probe", "sampled every " + sample_interval.text(), !sample_interval.agree()});
+    l.push_back({"Force probe",
+                 sample_interval.by_value.empty() ? "sampling interval not recorded"
+                                                  : "sampled every " + sample_interval.text(),
+                 !sample_interval.agree()});
     if (choices.empty() && choices_prose.by_value.empty())
         l.push_back({"Choices", "not recorded by the results files", false});
     std::string agreed, split;
