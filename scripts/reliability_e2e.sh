@@ -24,12 +24,19 @@ fail() {
 wait_for() { local t=$1; shift; for _ in $(seq 1 $((t * 10))); do "$@" && return 0; sleep 0.1; done; return 1; }
 alive() { kill -0 "$1" 2>/dev/null && ! grep -q '^State:.*Z' "/proc/$1/status" 2>/dev/null; }
 stepping() { grep -q "dt/T_R" "$LOG" 2>/dev/null; }
-child_of() { cat "/proc/$1/task/$1/children" 2>/dev/null | awk '{print $1}'; }
+# The sweep starts its runs from any of its threads, so look for the parent in every process.
+child_of() {
+  local f
+  for f in /proc/[0-9]*/status; do
+    grep -qs "^PPid:[[:space:]]*$1\$" "$f" && { f=${f#/proc/}; echo "${f%/status}"; return 0; }
+  done
+  return 0
+}
 # A sweep of the one case in the background; a run long enough to be killed mid-way.
 start_sweep() {
   rm -f "$LOG"
   "$BIN" sweep --set "$CASE" --fidelity smoke --out "$R" --cache "$C" --threads-per-job 1 \
-    --max-time 0.8 >"$WORK/$1.out" 2>&1 &
+    --max-time 2.0 >"$WORK/$1.out" 2>&1 &
   sweep_pid=$!
   started+=("$sweep_pid")
   wait_for 60 stepping || fail "$1: the run never started stepping"
@@ -98,7 +105,7 @@ start_sweep first
 head_before=$(head -n 2 "$LOG")
 set +e
 "$BIN" sweep --set "$CASE" --fidelity smoke --out "$R" --cache "$C" --threads-per-job 1 \
-  --max-time 0.8 >"$WORK/second.out" 2>&1
+  --max-time 2.0 >"$WORK/second.out" 2>&1
 rc=$?
 set -e
 [ "$rc" -eq 2 ] || fail "second sweep: rc $rc, expected 2"

@@ -313,6 +313,7 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
         std::printf("%s: %zu spheres, fidelity %s (%s), dt %.3g s, dt/T_R %.3f, width %.1f m\n",
                     c.name.c_str(), pk.pos.size(), f.name.c_str(), profile_measurement(f).c_str(),
                     cfg.dt, dt_tr, W);
+    std::fflush(stdout);  // a log being followed (tail -f, a sweep's job log) shows the start now
     const bool tty = isatty(fileno(stdout));
     auto last_print = std::chrono::steady_clock::now();
     sample();
