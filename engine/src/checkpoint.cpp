@@ -135,6 +135,8 @@ struct StateAccess {
         io.vec(p.force);
         io.vec(p.torque);
         io.vec(p.omega_hat);
+        io.vec(p.vel_pred);
+        io.vec(p.omega_pred);
         io.vec(p.pos_at_build);
         io.vec(p.pos_at_walls);
         io.vec(p.radius);
@@ -260,10 +262,11 @@ void StateAccess::check(const Simulation& s) {
     const Particles& p = s.p_;
     const size_t n = p.size(), nw = s.walls_.size();
     const std::vector<size_t> sizes = {
-        p.vel.size(),        p.omega.size(),        p.force.size(),        p.torque.size(),
-        p.omega_hat.size(),  p.pos_at_build.size(), p.pos_at_walls.size(), p.radius.size(),
-        p.inv_radius.size(), p.mass.size(),         p.inv_mass.size(),     p.inv_inertia.size(),
-        p.material.size(),   p.species.size(),      p.id.size(),           p.leaving.size()};
+        p.vel.size(),          p.omega.size(),       p.force.size(),      p.torque.size(),
+        p.omega_hat.size(),    p.vel_pred.size(),    p.omega_pred.size(), p.pos_at_build.size(),
+        p.pos_at_walls.size(), p.radius.size(),      p.inv_radius.size(), p.mass.size(),
+        p.inv_mass.size(),     p.inv_inertia.size(), p.material.size(),   p.species.size(),
+        p.id.size(),           p.leaving.size()};
     for (size_t k : sizes)
         if (k != n) bad_state("corrupt particle arrays");
     if (p.wall_id.size() != n * kWallSlots || p.wall_xi.size() != n * kWallSlots ||

@@ -24,7 +24,8 @@ struct ChunkSums {
 // The state of particle i that its contacts read, loaded once.
 struct Self {
     size_t i;
-    Vec3 x, v, w;
+    Vec3 x, v, w;  // position, half-step velocities
+    Vec3 vp, wp;   // predicted full-step velocities (damping)
     double r, ir, im;
     int mat;
 };
@@ -40,6 +41,8 @@ struct Kernel {
     const Vec3* __restrict V;
     const Vec3* __restrict W;
     const Vec3* __restrict WH;
+    const Vec3* __restrict VP;
+    const Vec3* __restrict WP;
     const double* __restrict R;
     const double* __restrict IR;
     const double* __restrict IM;
@@ -63,6 +66,8 @@ struct Kernel {
           V(in.p.vel.data()),
           W(in.p.omega.data()),
           WH(in.p.omega_hat.data()),
+          VP(in.p.vel_pred.data()),
+          WP(in.p.omega_pred.data()),
           R(in.p.radius.data()),
           IR(in.p.inv_radius.data()),
           IM(in.p.inv_mass.data()),
@@ -133,7 +138,7 @@ struct Kernel {
                                         double q, double rs, Vec3& xi, size_t b, Vec3& fi, Vec3& ti,
                                         ChunkSums& acc, ForceLoop::ChunkScratch& S) const {
         ++acc.contacts;
-        Vec3 nn, vrel;
+        Vec3 nn, vrel, vdamp;
         double delta, rstar, mstar, lj = 0;
         const Wall* wall = nullptr;
         const PairConstants* P;
@@ -157,17 +162,19 @@ struct Kernel {
         const double li = s.r - 0.5 * delta;
         if constexpr (Pair) {
             vrel = s.v - V[j] - cross(li * s.w + lj * W[j], nn);
+            vdamp = s.vp - VP[j] - cross(li * s.wp + lj * WP[j], nn);
             P = &mats.pair(s.mat, MAT[j]);
         } else {
             // A moving wall's surface point moves at its velocity (rigid translation).
             vrel = s.v - wall->velocity - cross(li * s.w, nn);
+            vdamp = s.vp - wall->velocity - cross(li * s.wp, nn);
             P = &mats.pair(s.mat, wall->material);
         }
         StepDissipation wd;
         double wel = 0;
         const size_t cls = Pair ? 0 : static_cast<size_t>(wall->ledger_class);
         const ContactForce cf =
-            Law::template force<Ledger>(*P, nn, delta, rstar, mstar, vrel, xi, dt,
+            Law::template force<Ledger>(*P, nn, delta, rstar, mstar, vrel, vdamp, xi, dt,
                                         Pair ? &acc.pp_diss : &wd, Pair ? &acc.elastic : &wel);
         // Torques: the tangential force acts at the contact point, l = R − δ/2 from each centre.
         const Vec3 nxt = cross(nn, cf.tangential);
@@ -230,7 +237,7 @@ struct Kernel {
         }
         ChunkSums acc;
         for (size_t i = a; i < b; ++i) {
-            const Self s{i, X[i], V[i], W[i], R[i], IR[i], IM[i], MAT[i]};
+            const Self s{i, X[i], V[i], W[i], VP[i], WP[i], R[i], IR[i], IM[i], MAT[i]};
             Vec3 fi{}, ti{};
             pairs(s, b, fi, ti, acc, S);
             walls(s, fi, ti, acc, S);

@@ -47,10 +47,16 @@ DriftReport kick_drift_impl(Particles& p, const DriftOptions& opt) {
             v0 += (p.force[i] * p.inv_mass[i] + g) * h;
             w0 += p.torque[i] * (p.inv_inertia[i] * h);
         }
-        Vec3 v = v0 + (p.force[i] * p.inv_mass[i] + g) * h;
-        Vec3 w = w0 + p.torque[i] * (p.inv_inertia[i] * h);
+        const Vec3 dv = (p.force[i] * p.inv_mass[i] + g) * h;
+        const Vec3 dw = p.torque[i] * (p.inv_inertia[i] * h);
+        const Vec3 v = v0 + dv;
+        const Vec3 w = w0 + dw;
         p.vel[i] = v;
         p.omega[i] = w;
+        // The full-step velocities the damping sees, predicted with these forces: v_{n+1} to
+        // O(Δt²) (the new forces differ from these by O(Δt)).
+        p.vel_pred[i] = v + dv;
+        p.omega_pred[i] = w + dw;
         if (rolling) {
             const double wn = norm(w);
             p.omega_hat[i] = wn > 0 ? w * (1.0 / wn) : Vec3{};
@@ -62,8 +68,8 @@ DriftReport kick_drift_impl(Particles& p, const DriftOptions& opt) {
         const double r2 = dot(r, r);
         if (!(r2 <= 1e300)) ++bad;  // NaN or inf
         maxr2 = std::max(maxr2, r2);
-        const Vec3 dw = x - p.pos_at_walls[i];
-        maxw2 = std::max(maxw2, dot(dw, dw));
+        const Vec3 moved = x - p.pos_at_walls[i];
+        maxw2 = std::max(maxw2, dot(moved, moved));
         lox = std::min(lox, d.x);
         loy = std::min(loy, d.y);
         loz = std::min(loz, d.z);

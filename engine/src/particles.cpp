@@ -9,6 +9,8 @@ void Particles::resize(size_t n) {
     force.resize(n);
     torque.resize(n);
     omega_hat.resize(n);
+    vel_pred.resize(n);
+    omega_pred.resize(n);
     pos_at_build.resize(n);
     pos_at_walls.resize(n);
     radius.resize(n);
@@ -49,6 +51,8 @@ void Particles::permute(const std::vector<int32_t>& perm) {
     gather(force, perm);
     gather(torque, perm);
     gather(omega_hat, perm);
+    gather(vel_pred, perm);
+    gather(omega_pred, perm);
     gather(pos_at_build, perm);
     gather(pos_at_walls, perm);
     gather(radius, perm);

@@ -127,8 +127,10 @@ struct Impact {
 // A sphere of radius kR hits an identical sphere (head-on along x) or the plane z = 0 (sphere
 // coming down along −z), at relative normal speed v, with tangential speed vt (plane only,
 // along +x). No gravity. Contact starts a few steps after the start.
+// `phase`: the first touch comes that fraction of a step after the 3rd step (contacts sample a
+// smooth law at a phase that depends on where they start).
 inline Impact run_impact(bool plane, double v, double dt, const PairInput& pin, double vt = 0,
-                         double omega_y = 0) {
+                         double omega_y = 0, double phase = 0.5) {
     MaterialTable mt;
     const int m = mt.add(Material{"glass", kRho, kE, kNu});
     mt.set_pair(m, m, pin);
@@ -138,7 +140,7 @@ inline Impact run_impact(bool plane, double v, double dt, const PairInput& pin, 
     cfg.threads = 1;
     cfg.skin = 2e-4;
     Simulation sim(mt, cfg);
-    const double gap = 3.5 * v * dt;  // free flight of 3.5 steps before first touch
+    const double gap = (3 + phase) * v * dt;  // free flight of 3 + phase steps before first touch
     int64_t a = 0;
     Vec3 n;
     if (plane) {

@@ -242,10 +242,10 @@ TEST(EnergyLedger, ClosesAndBooksByClass) {
     // conservative when S_t varies) appears in E_s but in no dissipation class, and the ½ S_t|ξ|²
     // left when a contact ends is dropped unbooked too.
     //
-    // Closure. The ledger books damping as γ v_{n+1/2}² Δt with the half-step velocity while the
-    // integrator's energy change uses the trapezoid of the end-step forces: they differ by
-    // (Δt/2)·∫ F_d a dt, relative O(ωΔt/2) of the energy dissipated (the same lag as in the
-    // restitution test). Add the symplectic shadow-energy offset (ωΔt)²/8 of E_0.
+    // Closure. The ledger books damping per step as γ v² Δt with the velocity at the end of the
+    // step (predicted), a one-sided rule, while the integrator's energy change uses the trapezoid
+    // of the end-step forces: they differ by at most (Δt/2)·∫ F_d a dt, relative O(ωΔt/2) of the
+    // energy dissipated. Add the symplectic shadow-energy offset (ωΔt)²/8 of E_0.
     EXPECT_LE(std::abs(closure), 0.5 * wh * ed + wh * wh / 8 * e0);
     // Booking by class: elastic frictionless side walls dissipate exactly nothing.
     EXPECT_EQ(led.dissipated(2), 0.0);

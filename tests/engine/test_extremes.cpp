@@ -41,8 +41,10 @@ double rayleigh(double r, const Material& m) {
 }
 
 // Tolerance on ln e of the engine against the ODE (generalises the bound of test_impact.cpp to
-// strong damping). The engine damps with the half-step velocity, a lag τ = Δt/2 that acts as a
-// mass change m* → m* − γτ and so raises the damping ratio: ζ → ζ(1 + ζωτ). We take τ = Δt (a
+// strong damping). Derived for damping with the half-step velocity, a lag τ = Δt/2 that acts as a
+// mass change m* → m* − γτ and so raises the damping ratio: ζ → ζ(1 + ζωτ); the engine now damps
+// with the predicted full-step velocity (second order: Restitution.DampedContactConverges...), so
+// this first-order bound is an upper bound of its error. We take τ = Δt (a
 // factor 2 for the Hertz non-linearity) and ω = ω_max. The equivalent ratio of a restitution is
 // ζ = a/sqrt(1+a²), a = −ln e/π (the linear oscillator's ln e = −πζ/sqrt(1−ζ²)); the shift of
 // ln e is evaluated exactly through that relation, not linearised, because dln e/dζ blows up as
@@ -283,12 +285,15 @@ TEST(ExtremeTimeStep, PastRayleighIsRefusedNamingIt) {
 // linearised Hertz stiffness at impact. Velocity Verlet on a linear spring is unstable for
 // ωΔt > 2 (amplification root of λ² − (2 − ω²Δt²)λ + 1: |λ| = 6.85 at ωΔt = 3). The failure must be
 // caught: the engine throws UserError (non-finite state), or a rebound speed exceeds its impact
-// speed, which a dissipative contact (e = 0.5) can never produce. Here t_c ≈ 1.3 Δt: an impact is
-// one or two samples, and whether one impact gains energy depends on the depth of its first
-// sample (as measured: a first sample deeper than ≈ 0.3 vΔt gains energy, a shallower one rebounds
-// at 0.67–0.82 v_in). So the sphere keeps bouncing under gravity (each flight sets a new entry
-// phase) and detection is required within 50 bounces, from eight start phases (first overlap sample
-// at (1 − (k + ½)/8) · vΔt).
+// speed, which a dissipative contact (e = 0.5) can never produce, or a rebound is far from the
+// contact's restitution: |e/0.5 − 1| > 25 %, ten times the largest restitution error at e = 0.5 of
+// the scheme at Δt/T_R ≤ 0.3 (2.3 %, Restitution.DampedContactConvergesAtSecondOrder). Here t_c
+// ≈ 1.3 Δt: an impact is one or two samples, and what it does depends on the depth of its first
+// sample (as measured: a first sample deeper than ≈ 0.3 vΔt gains energy; a shallower one is
+// over-damped, e = 0.2–0.4, by the damping's full-step velocity predicted across the whole
+// contact). So the sphere keeps bouncing under gravity (each flight sets a new entry phase) and
+// detection is required within 50 bounces, from eight start phases (first overlap sample at
+// (1 − (k + ½)/8) · vΔt).
 TEST(ExtremeTimeStep, ForcedPastStabilityLimitIsDetected) {
     const double r = 0.0035, v = 1.0;
     const double es = estar(kGrain, kFlume), m = mass_of(r, kGrain);
@@ -317,6 +322,12 @@ TEST(ExtremeTimeStep, ForcedPastStabilityLimitIsDetected) {
                 std::snprintf(buf, sizeof buf,
                               "energy grew: v_in=%.4f v_out=%.4g (%ld contact steps)", s.v_in,
                               s.v_out, s.contact_steps);
+                how = buf;
+            } else if (s.ended && std::abs(s.e() / 0.5 - 1) > 0.25) {
+                caught = true;
+                std::snprintf(buf, sizeof buf,
+                              "restitution off: e = %.3f for 0.5 (%ld contact steps)", s.e(),
+                              s.contact_steps);
                 how = buf;
             } else if (!s.ended) {
                 break;  // resting or lost: reported as not caught

@@ -34,8 +34,8 @@ TEST(HertzKernel, ElasticForceAndEnergy) {
     Vec3 xi{};
     bb::engine::StepDissipation diss;
     double el = 0;
-    const auto cf = bb::engine::HertzMindlin::force<true>(P, Vec3{1, 0, 0}, d, rs, 1e-3, Vec3{}, xi,
-                                                          1e-6, &diss, &el);
+    const auto cf = bb::engine::HertzMindlin::force<true>(P, Vec3{1, 0, 0}, d, rs, 1e-3, Vec3{},
+                                                          Vec3{}, xi, 1e-6, &diss, &el);
     // Only round-off separates the two ways of writing the same product: 8 ulp.
     EXPECT_NEAR(cf.force.x, 4.0 / 3.0 * es * std::sqrt(rs) * std::pow(d, 1.5), 8e-16 * cf.force.x);
     EXPECT_NEAR(el, 8.0 / 15.0 * es * std::sqrt(rs) * std::pow(d, 2.5), 8e-16 * el);
@@ -67,15 +67,15 @@ TEST(HertzKernel, TangentialSpringEnergyIsBooked) {
     Vec3 xi{};
     bb::engine::StepDissipation diss1, diss2;
     double el1 = 0, el2 = 0;
-    const auto c1 = bb::engine::HertzMindlin::force<true>(P, n, d1, rs, ms, Vec3{0, 0.1, 0}, xi, dt,
-                                                          &diss1, &el1);
+    const auto c1 = bb::engine::HertzMindlin::force<true>(P, n, d1, rs, ms, Vec3{0, 0.1, 0},
+                                                          Vec3{0, 0.1, 0}, xi, dt, &diss1, &el1);
     ASSERT_FALSE(c1.sliding);
     const double xi2 = dot(xi, xi);
     // The overlap grows from d1 to d2 in this step: the normal relative velocity that does so
     // is v_n = −(d2 − d1)/Δt (δ' = −v_n). The kernel books the stiffness change of the spring
     // from δ_prev = δ + v_n Δt, which this makes exact. (e = 1: no normal damping.)
-    bb::engine::HertzMindlin::force<true>(P, n, d2, rs, ms, Vec3{-(d2 - d1) / dt, 0, 0}, xi, dt,
-                                          &diss2, &el2);
+    bb::engine::HertzMindlin::force<true>(P, n, d2, rs, ms, Vec3{-(d2 - d1) / dt, 0, 0},
+                                          Vec3{-(d2 - d1) / dt, 0, 0}, xi, dt, &diss2, &el2);
     const double et1 = el1 - normal_energy(d1), et2 = el2 - normal_energy(d2);
     const double st1 = 8 * P.g_star * std::sqrt(rs * d1), st2 = 8 * P.g_star * std::sqrt(rs * d2);
     std::printf("[kernel] ΔE_s,t = %.4e J, ½ΔS_t|ξ|² = %.4e J, ΔE_d,t = %.4e J\n", et2 - et1,
@@ -150,12 +150,13 @@ TEST(Restitution, EngineMatchesOdeAndIsSpeedIndependent) {
                     "(engine-ode %+.2e, engine-input %+.4f)  t_c/Δt err %+.2f\n",
                     plane ? "plane " : "sphere", e_in, v, r.e, I.e, I.e - r.e, I.e - e_in,
                     (I.tc - r.tc) / dt);
-                // Tolerance on ln e. The engine evaluates the damping force with the half-step
-                // velocity v_{n+1/2}: a lag τ = Δt/2, i.e. F_d(t) ≈ −γ v(t) + γ τ v'(t), which acts
-                // as a mass change m* → m* − γτ and raises the damping ratio by ζ ω τ. With
-                // ln e = −π ζ/sqrt(1−ζ²) this moves ln e by (ln²e/π) sqrt(1 + ln²e/π²) ω τ. We take
-                // ω = ω_max (≥ the mean contact frequency) and τ = Δt (a factor 2 for the Hertz
-                // non-linearity), plus the second-order Verlet error (ωΔt)².
+                // Tolerance on ln e, derived for damping with the half-step velocity v_{n+1/2} (the
+                // engine now uses the predicted full-step one, second order, so this first-order
+                // bound is an upper bound): a lag τ = Δt/2, i.e. F_d(t) ≈ −γ v(t) + γ τ v'(t),
+                // which acts as a mass change m* → m* − γτ and raises the damping ratio by ζ ω τ.
+                // With ln e = −π ζ/sqrt(1−ζ²) this moves ln e by (ln²e/π) sqrt(1 + ln²e/π²) ω τ. We
+                // take ω = ω_max (≥ the mean contact frequency) and τ = Δt (a factor 2 for the
+                // Hertz non-linearity), plus the second-order Verlet error (ωΔt)².
                 const double tol =
                     le * le / std::numbers::pi *
                         std::sqrt(1 + le * le / (std::numbers::pi * std::numbers::pi)) * wh +
@@ -174,4 +175,49 @@ TEST(Restitution, EngineMatchesOdeAndIsSpeedIndependent) {
         }
     }
     std::printf("[restitution] worst |e_engine - e_ode| = %.2e\n", worst_vs_ode);
+}
+
+// Convergence of the damped contact in Δt (engine/README.md, "Integrator"). Restitution of
+// sphere–plane and sphere–sphere impacts at 1 m/s against the RK4 ODE, e = 0.01 … 0.9, at
+// Δt/T_R = 0.3, 0.15 and 0.075 (12 to 50 steps per contact). Each error is averaged over 8 entry
+// phases (first touch at k/8 of a step): a contact switches on and off within a step, and the
+// phase-dependent part of that is noise to the Δt dependence, not part of it.
+// Order: a second-order scheme has err(h) = C h² (1 + ρ(h)) with a next-order part ρ; allowing
+// |ρ| ≤ 1/4 at the coarser step (so ≤ 1/8 at the finer), err(h/2)/err(h) ≤ (1/4)(9/8)/(3/4)
+// = 0.375, where a first-order scheme gives 1/2. The phase averages carry a sampling error: 3
+// standard errors of each are added.
+TEST(Restitution, DampedContactConvergesAtSecondOrder) {
+    const double es = estar_same(), v = 1.0;
+    const double tr = bb::engine::rayleigh_time(kR, Material{"glass", kRho, kE, kNu});
+    const double ratios[] = {0.3, 0.15, 0.075};
+    constexpr int kPhases = 8;
+    for (bool plane : {true, false}) {
+        const Geometry g = geometry(plane);
+        for (double e_in : {0.01, 0.05, 0.2, 0.5, 0.9}) {
+            const OdeResult r = normal_ode(es, g.rstar, g.mstar, e_in, v);
+            double mean[3], se[3];
+            for (int k = 0; k < 3; ++k) {
+                double s1 = 0, s2 = 0;
+                for (int ph = 0; ph < kPhases; ++ph) {
+                    const Impact I = run_impact(plane, v, ratios[k] * tr, PairInput{e_in, 0.0, 0.0},
+                                                0, 0, (ph + 0.5) / kPhases);
+                    const double err = I.e - r.e;  // absolute: in units of the impact speed
+                    s1 += err;
+                    s2 += err * err;
+                }
+                mean[k] = s1 / kPhases;
+                const double var = std::max(0.0, s2 / kPhases - mean[k] * mean[k]);
+                se[k] = std::sqrt(var / (kPhases - 1));
+            }
+            std::printf(
+                "[order %-5s e=%.2f] e_ode %.4f; e_engine − e_ode at Δt/T_R 0.3 %+.2e, "
+                "0.15 %+.2e, 0.075 %+.2e (relative %+.2f %%, %+.2f %%, %+.3f %%)\n",
+                plane ? "plane" : "pair", e_in, r.e, mean[0], mean[1], mean[2], 100 * mean[0] / r.e,
+                100 * mean[1] / r.e, 100 * mean[2] / r.e);
+            for (int k = 0; k < 2; ++k)
+                EXPECT_LE(std::abs(mean[k + 1]),
+                          0.375 * std::abs(mean[k]) + 3 * (0.375 * se[k] + se[k + 1]))
+                    << (plane ? "plane" : "pair") << " e=" << e_in << " Δt/T_R " << ratios[k + 1];
+        }
+    }
 }

@@ -106,8 +106,8 @@ TEST(MovingWall, SlidingPlateDragsASphereUntilItRolls) {
     EXPECT_NEAR(led.wall_work, 2.0 / 7.0 * m * V * V, 2 * delta / kR * m * V * V);
     // Closure E_k + E_p + E_d + E_s = E_0 + W. The slip phase closes exactly (constant force:
     // the half-step velocity is the mean of the step's end velocities); the stick oscillation
-    // carries ≤ ½(μ m g)²/S_t, which the damping books with the half-step lag, O(ω_t Δt/2) of it,
-    // and the switch on and off of sliding mis-books at most that spring energy each.
+    // carries ≤ ½(μ m g)²/S_t, which the damping books one-sidedly (per step, at its end), O(ω_t
+    // Δt/2) of it, and the switch on and off of sliding mis-books at most that spring energy each.
     const double e_spring = 0.5 * (mu * m * kG) * (mu * m * kG) / st;
     const double closure = sim.kinetic_energy() + sim.potential_energy() + led.dissipated_total() +
                            led.elastic - e0 - led.wall_work;
@@ -247,7 +247,7 @@ TEST(MovingWall, LiftingFloorWorkIsBookedAndTheWatchdogStaysQuiet) {
     const double n = t / cfg.dt;
     EXPECT_NEAR(rise, V * t, amp + 4 * n * kEps * lift);
     EXPECT_NEAR(p.vel[0].z, V, amp * omega_n + 4 * n * kEps * V);
-    // Closure: the transient's dissipation (≤ ½ m V²) booked with the half-step lag, O(ω_n Δt/2)
+    // Closure: the transient's dissipation (≤ ½ m V²) booked one-sidedly per step, O(ω_n Δt/2)
     // of it, plus the symplectic shadow offset (ω_n Δt)²/8 of the energy the wall moves.
     const double wh = omega_n * cfg.dt;
     EXPECT_LE(std::abs(closure), 0.5 * wh * 0.5 * m * V * V + wh * wh / 8 * led.wall_work);

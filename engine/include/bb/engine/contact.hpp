@@ -10,6 +10,7 @@
 //
 // Sign conventions: n is the unit vector from the partner (particle j or the wall) to particle i;
 // δ > 0 is the overlap; v_rel is the velocity of i's contact point relative to the partner's.
+// Damping uses that velocity predicted at the full step (see HertzMindlin::force).
 //
 // Normal:      F_n = (4/3) E* sqrt(R*) δ^{3/2} − γ_n v_n,   S_n = 2 E* sqrt(R* δ),
 //              γ_n = −2 sqrt(5/6) β sqrt(S_n m*).  F_n is not clipped (EDEM applies no clip), so a
@@ -63,14 +64,18 @@ inline Vec3 rotate_into_plane(const Vec3& xi, const Vec3& n) {
 }
 
 // The Hertz–Mindlin (no-slip) law with EDEM damping and Coulomb friction. force<Ledger>()
-// updates the tangential spring `xi` in place and returns the contact force on i. With
-// Ledger = true it also adds the energy this contact dissipates over dt to `diss` and its stored
-// elastic energy to `elastic`.
+// updates the tangential spring `xi` in place and returns the contact force on i. Two relative
+// velocities: v_rel at the half step (the drift's: it advances the spring ξ, a displacement, by
+// the midpoint rule) and v_damp, the predicted full-step one (the time the force is evaluated
+// at: it drives both damping terms; engine/README.md, "Integrator"). With Ledger = true it also
+// adds the energy this contact dissipates over dt to `diss` and its stored elastic energy to
+// `elastic`.
 struct HertzMindlin {
     template <bool Ledger>
     static ContactForce force(const PairConstants& P, const Vec3& n, double delta, double r_star,
-                              double m_star, const Vec3& v_rel, Vec3& xi, double dt,
-                              StepDissipation* diss = nullptr, double* elastic = nullptr) {
+                              double m_star, const Vec3& v_rel, const Vec3& v_damp, Vec3& xi,
+                              double dt, StepDissipation* diss = nullptr,
+                              double* elastic = nullptr) {
         ContactForce out;
         const double srd = std::sqrt(r_star * delta);
         const double sn = 2.0 * P.e_star * srd;
@@ -78,7 +83,9 @@ struct HertzMindlin {
         const double gamma_n = P.damp * std::sqrt(sn * m_star);
         const double vn = dot(v_rel, n);
         const Vec3 vt = v_rel - vn * n;
-        const double fn = fn_el - gamma_n * vn;
+        const double vdn = dot(v_damp, n);
+        const Vec3 vdt = v_damp - vdn * n;
+        const double fn = fn_el - gamma_n * vdn;
 
         const double st = 8.0 * P.g_star * srd;
         const double gamma_t = gamma_n * P.tdamp_ratio;
@@ -95,7 +102,7 @@ struct HertzMindlin {
             u_before = 0.5 * st_prev * dot(x, x);
         }
         x += vt * dt;
-        Vec3 ft = -st * x - gamma_t * vt;
+        Vec3 ft = -st * x - gamma_t * vdt;
         const double fn_pos = std::max(fn, 0.0);
         const double cap = P.friction * fn_pos;
         const double ft2 = dot(ft, ft);
@@ -109,7 +116,7 @@ struct HertzMindlin {
         out.force = fn * n + ft;
         out.fn = fn_pos;
         if constexpr (Ledger) {
-            diss->normal += gamma_n * vn * vn * dt;
+            diss->normal += gamma_n * vdn * vdn * dt;
             // Work done against the tangential force minus what the spring stored: damping + slip.
             const double u_after = 0.5 * st * dot(x, x);
             diss->tangential += -dot(ft, vt) * dt - (u_after - u_before);

@@ -1,8 +1,10 @@
 #pragma once
 // The integrator (engine/README.md, "Integrator"): velocity Verlet at fixed Δt, split around the
 // force evaluation — kick_drift() before it (first half kick with the last forces, drift), and
-// half_kick() after it (second half kick with the new forces). The damping forces are evaluated
-// with the half-step velocities that kick_drift() leaves in Particles::vel.
+// half_kick() after it (second half kick with the new forces). kick_drift() leaves the half-step
+// velocities in Particles::vel (they advance the tangential springs) and the full-step ones
+// predicted with the last forces in Particles::vel_pred / omega_pred (the damping uses them:
+// second order instead of the half-step velocity's first).
 #include "bb/engine/particles.hpp"
 #include "bb/engine/vec3.hpp"
 

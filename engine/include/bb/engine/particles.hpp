@@ -15,8 +15,10 @@ struct Particles {
     std::vector<Vec3> pos, vel, omega;
     std::vector<Vec3> force, torque;  // contact force and torque of the last evaluation
     std::vector<Vec3> omega_hat;      // unit ω at the half step (rolling friction)
-    std::vector<Vec3> pos_at_build;   // at the last neighbour build (the pair list's skin check)
-    std::vector<Vec3> pos_at_walls;   // at the last wall-slot refresh (the wall slots' check)
+    // v and ω predicted at the full step with the last forces (damping; integrator.hpp).
+    std::vector<Vec3> vel_pred, omega_pred;
+    std::vector<Vec3> pos_at_build;  // at the last neighbour build (the pair list's skin check)
+    std::vector<Vec3> pos_at_walls;  // at the last wall-slot refresh (the wall slots' check)
     std::vector<double> radius, inv_radius, mass, inv_mass, inv_inertia;
     std::vector<int32_t> material, species;
     std::vector<int64_t> id;
