@@ -26,6 +26,14 @@ using bb::engine::Vec3;
 // steps at moderate Δt.
 inline constexpr double kRho = 2650, kE = 5e8, kNu = 0.25, kR = 0.005;
 
+// One material (the test glass) with its self-pair.
+inline MaterialTable glass(const PairInput& pin) {
+    MaterialTable mt;
+    const int m = mt.add(Material{"glass", kRho, kE, kNu});
+    mt.set_pair(m, m, pin);
+    return mt;
+}
+
 inline double sphere_mass(double r, double rho = kRho) {
     return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
 }

@@ -14,17 +14,6 @@
 
 using namespace bbtest;
 
-namespace {
-
-MaterialTable glass(PairInput pin) {
-    MaterialTable mt;
-    const int m = mt.add(Material{"glass", kRho, kE, kNu});
-    mt.set_pair(m, m, pin);
-    return mt;
-}
-
-}  // namespace
-
 // Test 7. A loaded contact across y = y_hi/y_lo gives the same force as the same pair in the
 // middle of the box, and its tangential spring survives a rebuild (which also wraps the particle
 // that has crossed y_hi).

@@ -20,13 +20,6 @@ namespace {
 constexpr double kG = 9.81;
 const double kEps = std::numeric_limits<double>::epsilon();
 
-MaterialTable glass(const PairInput& pin) {
-    MaterialTable mt;
-    const int m = mt.add(Material{"glass", kRho, kE, kNu});
-    mt.set_pair(m, m, pin);
-    return mt;
-}
-
 // Static Hertz overlap of a sphere of radius kR resting on a plane of the same material under g.
 double resting_overlap() {
     const double k = 4.0 / 3.0 * estar_same() * std::sqrt(kR);

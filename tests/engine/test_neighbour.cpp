@@ -13,17 +13,6 @@
 
 using namespace bbtest;
 
-namespace {
-
-MaterialTable glass(const PairInput& pin) {
-    MaterialTable mt;
-    const int m = mt.add(Material{"glass", kRho, kE, kNu});
-    mt.set_pair(m, m, pin);
-    return mt;
-}
-
-}  // namespace
-
 // Two spheres head-on at relative speed v, both drifting at U along x (and across the periodic
 // y): the impact in their common frame is the impact at rest (Galilean invariance). The drift
 // carries them 100 skins; an absolute skin check would rebuild the list every half skin (≥ 200
