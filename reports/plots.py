@@ -126,6 +126,88 @@ def fig5(data, out):
     return save(fig, out, "fig5"), ""
 
 
+def fig3(data, out):
+    """Fig. 3: per mono pair, a the baffle-minus-free E_d^{p-p} increase and E_d^{p-f} decrease,
+    b the peak of E_d^{p-b}, all /E_0, against the free flow's N_Fr; the claims' bands shaded."""
+    pts = data.get("fig3", [])
+    if not pts:
+        return None, "no finished mono baffle + free pair with the energy ledger"
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    bands = data.get("fig3_bands", [])
+    for ax, keys in [(axes[0], [("pp_increase", "E_d^{p-p} increase", "o"),
+                                ("pf_decrease", "E_d^{p-f} decrease", "s")]),
+                     (axes[1], [("pb_peak", "E_d^{p-b} peak", "^")])]:
+        for b in bands:
+            if b["panel"] in [k for k, _, _ in keys]:
+                ax.axhspan(b["lower"], b["upper"], color="0.88", zorder=0)
+                ax.text(0.99, b["upper"], b["id"], fontsize=6, ha="right", va="bottom",
+                        transform=ax.get_yaxis_transform(), color="0.4")
+        for key, label, marker in keys:
+            for d in MARKERS:
+                sel = [p for p in pts if p.get("d") == d and key in p]
+                if sel:
+                    ax.plot([p["N_Fr"] for p in sel], [p[key] for p in sel], ls="",
+                            marker=marker, mfc="none" if key == "pf_decrease" else None,
+                            label=f"{label}, {d:g} mm")
+        ax.set_xlabel("N_Fr (free flow)")
+        ax.set_ylabel("/ E_0")
+        ax.legend(fontsize=6, ncol=2)
+    axes[0].set_title("a  baffle minus free (grey: the claimed 5-40 % range)", fontsize=9)
+    axes[1].set_title("b  peak E_d^{p-b} / E_0 (grey: the claimed 0.5-2.5 %)", fontsize=9)
+    return save(fig, out, "fig3"), ""
+
+
+def fig7(files, data, out):
+    """Fig. 7: bidisperse peak forces against N_Fr, bounded by the 8 and 16 mm flows (a R1, b R2),
+    and the raw force histories of PSD1-6 at one slope (c R1, d R2)."""
+    pts = data.get("fig7", [])
+    bi = [p for p in pts if p["family"] == "bi" and p["who"] == "ours"]
+    slopes = sorted({p["slope"] for p in bi}, key=lambda a: (a != 35, a))
+    if not bi:
+        return None, "no finished bidisperse baffle + free pair"
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    cmap = plt.get_cmap("viridis")
+    for ax, row in zip(axes[0], ["R1", "R2"]):
+        for d, ls in [(8, "--"), (16, "-")]:
+            for who, c in [("published", "0.5"), ("ours", "k")]:
+                sel = sorted([p for p in pts if p.get("d") == d and p["who"] == who
+                              and p["row"] == row], key=lambda p: p["N_Fr"])
+                if sel:
+                    ax.plot([p["N_Fr"] for p in sel], [p["F"] for p in sel], ls=ls, c=c,
+                            lw=0.8, label=f"{d} mm, {who}")
+        for k in range(1, 7):
+            psd = f"PSD{k}"
+            for who, fill in [("published", False), ("ours", True)]:
+                sel = [p for p in pts if p["psd"] == psd and p["who"] == who
+                       and p["row"] == row]
+                if sel:
+                    colour = cmap((k - 1) / 5)
+                    ax.plot([p["N_Fr"] for p in sel], [p["F"] for p in sel], ls="", marker="o",
+                            c=colour, mfc=colour if fill else "none",
+                            label=psd if who == "ours" else None)
+        ax.set_title(f"{'a' if row == 'R1' else 'b'}  smoothed peak on {row} "
+                     "(open: Table 8; filled: ours; lines: 8 and 16 mm)", fontsize=8)
+        ax.set_xlabel("N_Fr")
+        ax.set_ylabel("F_peak (N)")
+        ax.legend(fontsize=6, ncol=2)
+    slope = slopes[0]
+    for ax, row in zip(axes[1], ["R1", "R2"]):
+        drawn = False
+        for k in range(1, 7):
+            f = open_case(files, f"bi-psd{k}-a{slope:g}-baffle")
+            y = series(f, f"force/{row}_total")
+            if y is not None:
+                ax.plot(series(f, "t"), y, lw=0.5, c=cmap((k - 1) / 5), label=f"PSD{k}")
+                drawn = True
+        if not drawn:
+            ax.text(0.5, 0.5, "no force series", ha="center", transform=ax.transAxes)
+        ax.set_title(f"{'c' if row == 'R1' else 'd'}  raw force on {row}, {slope:g}°", fontsize=8)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("F (N)")
+        ax.legend(fontsize=6, ncol=3)
+    return save(fig, out, "fig7"), ""
+
+
 def fig6(files, out):
     cases = ["mono-d7-a25-baffle", "mono-d7-a45-baffle", "mono-d16-a25-baffle",
              "mono-d16-a45-baffle"]
@@ -253,6 +335,120 @@ def fig16(data, out):
     return save(fig, out, "fig16"), ""
 
 
+QUANTITY_LABELS = {"u_f_max": "u_f,max", "h_f_max": "h_f,max", "h_f_fro": "h_f,fro",
+                   "N_Fr": "N_Fr", "N_Fr_prime": "N'_Fr", "F_peak R1": "F R1", "F_peak R2": "F R2",
+                   "h_r_peak R1": "h_r R1", "h_r_peak R2": "h_r R2"}
+QUANTITY_MARKERS = ["o", "s", "D", "^", "v"]
+
+
+def plain_log_ticks(ax):
+    """Plain numbers on both log axes (no 2x10^-2 labels that overlap): 1, 2, 5 per decade, or
+    three round numbers when the axis spans less than a factor of 4 (the log locator would fall
+    back to a tick every quarter unit)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
+    for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+        narrow = lo > 0 and hi / lo < 4
+        axis.set_major_locator(MaxNLocator(nbins=3) if narrow else
+                               LogLocator(base=10, subs=(1, 2, 5)))
+        axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        axis.set_minor_formatter(NullFormatter())
+
+
+def parity_panel(ax, sel, norm, cmap):
+    """One quantity family: ours against published on log axes, each quantity's band shaded."""
+    import numpy as np
+    quantities = []
+    for p in sel:
+        if p["quantity"] not in quantities:
+            quantities.append(p["quantity"])
+    lo = min(min(p["published"], p["ours"]) for p in sel)
+    hi = max(max(p["published"], p["ours"]) for p in sel)
+    lo, hi = lo / 1.3, hi * 1.3
+    for q in quantities:
+        qs = [p for p in sel if p["quantity"] == q]
+        rel, ab = qs[0].get("rel"), qs[0].get("abs")
+        if rel is None and ab is None:
+            continue
+        x = np.geomspace(min(p["published"] for p in qs) / 1.25,
+                         max(p["published"] for p in qs) * 1.25, 60)
+        half = np.maximum(x * (rel or 0.0), ab or 0.0)
+        ax.fill_between(x, np.maximum(x - half, lo / 10), x + half, color="0.82", lw=0, zorder=0)
+    ax.plot([lo, hi], [lo, hi], c="0.3", lw=0.6, zorder=1)
+    for k, q in enumerate(quantities):
+        qs = [p for p in sel if p["quantity"] == q]
+        for fam, filled in [("mono", True), ("bi", False)]:
+            fs = [p for p in qs if p["family"] == fam]
+            if not fs:
+                continue
+            colours = [cmap(norm(p["slope"])) for p in fs]
+            ax.scatter([p["published"] for p in fs], [p["ours"] for p in fs], s=22,
+                       marker=QUANTITY_MARKERS[k % len(QUANTITY_MARKERS)],
+                       c=colours if filled else "none", edgecolors=colours, linewidths=0.9,
+                       zorder=2, label=f"{QUANTITY_LABELS.get(q, q)} ({fam})")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(lo, hi)
+    plain_log_ticks(ax)
+    ax.legend(fontsize=6, loc="upper left", handletextpad=0.2, borderpad=0.3, labelspacing=0.2)
+    within = sum(1 for p in sel if p["status"] == "pass")
+    return within
+
+
+def parity_axes(ax, sel, norm, cmap, title, narrow=False):
+    """Draws `sel` on `ax` with its title (on two lines for a narrow axes) and labels."""
+    within = parity_panel(ax, sel, norm, cmap)
+    ax.set_title(f"{title}:" + ("\n" if narrow else " ") + f"{within} of {len(sel)} within band",
+                 fontsize=8.5)
+    ax.set_xlabel("published", fontsize=8)
+    ax.set_ylabel("ours", fontsize=8)
+    ax.tick_params(labelsize=7)
+
+
+def parity_fig(data, out):
+    """The first screen: ours against published for every compared cell of Tables 3-8, one panel
+    per quantity family, the tolerance band shaded, colour by slope (filled mono, open bi). Flow
+    depth and speed differ by two decades: their panel holds them side by side."""
+    par = data.get("parity", {})
+    pts = par.get("points", [])
+    if not pts:
+        return None, "no table cell compared yet (no finished case with a published counterpart)"
+    from matplotlib.colors import Normalize
+    from matplotlib.gridspec import GridSpec, GridSpecFromSubplotSpec
+    norm, cmap = Normalize(vmin=25, vmax=45), plt.get_cmap("viridis")
+    fig = plt.figure(figsize=(7.8, 6.6))
+    grid = GridSpec(2, 2, figure=fig, left=0.08, right=0.89, bottom=0.07, top=0.91,
+                    wspace=0.28, hspace=0.38)
+    for k, panel in enumerate(par.get("panels", [])):
+        sel = [p for p in pts if p["panel"] == panel]
+        cell = grid[k // 2, k % 2]
+        if not sel:
+            ax = fig.add_subplot(cell)
+            ax.set_title(f"{panel}: no cell compared", fontsize=8.5)
+            ax.text(0.5, 0.5, "not run", ha="center", va="center", transform=ax.transAxes)
+            ax.set_xticks([])
+            ax.set_yticks([])
+            continue
+        depth = [p for p in sel if p["quantity"].startswith("h_f")]
+        speed = [p for p in sel if p["quantity"].startswith("u_f")]
+        if depth and speed and len(depth) + len(speed) == len(sel):
+            sub = GridSpecFromSubplotSpec(1, 2, subplot_spec=cell, wspace=0.45)
+            parity_axes(fig.add_subplot(sub[0]), depth, norm, cmap, "flow depth", True)
+            parity_axes(fig.add_subplot(sub[1]), speed, norm, cmap, "flow speed", True)
+        else:
+            parity_axes(fig.add_subplot(cell), sel, norm, cmap, panel)
+    fig.suptitle("Ours against the paper's Tables 3-8 (grey: tolerance band; line: equality; "
+                 "filled: mono, open: bi)", fontsize=8.5)
+    cax = fig.add_axes([0.915, 0.15, 0.018, 0.7])
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), cax=cax).set_label(
+        "slope (°)", fontsize=8)
+    cax.tick_params(labelsize=7)
+    path = os.path.join(out, "parity.png")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return "parity.png", ""
+
+
 LADDER_COLOURS = {"reference": "k", "young": "C0", "dt": "C1", "width": "C2", "skin": "C3",
                   "sampling": "C4", "realisation": "C7", "end": "C9", "profile": "C6"}
 
@@ -301,11 +497,7 @@ def tradeoff_fig(study, out, pid):
     walls = [r["wall_time"] for r in rungs]
     ax.set_xlim(min(walls) / 1.3, max(walls) * 1.6)
     # Plain numbers at 1, 2, 5 per decade (a narrow range has no power of ten inside it).
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
-    for axis in (ax.xaxis, ax.yaxis):
-        axis.set_major_locator(LogLocator(base=10, subs=(1, 2, 5)))
-        axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
-        axis.set_minor_formatter(NullFormatter())
+    plain_log_ticks(ax)
     ax.set_xlabel("wall time (s)")
     ax.set_ylabel("max |relative error| over headline metrics (%)")
     ax.set_title(f"{study.get('case', '?')}: speed against accuracy "
@@ -326,11 +518,17 @@ def main():
     files = data.get("files", {})
     os.makedirs(args.out, exist_ok=True)
     figs = [
+        ("parity", "Ours against published, every compared cell of Tables 3-8",
+         lambda: parity_fig(data, args.out)),
         ("fig2", "Fig. 2 energy evolution, 10 mm, 35° (a free, b baffle; dotted: end values quoted in the text)", lambda: fig2(files, args.out)),
+        ("fig3", "Fig. 3 energy dissipation, baffle against free flow, across N_Fr (a E_d^{p-p}, "
+         "E_d^{p-f}; b E_d^{p-b})", lambda: fig3(data, args.out)),
         ("fig4", "Fig. 4 force on R1, raw and smoothed, 35°", lambda: fig4(files, args.out)),
         ("fig5", "Fig. 5 peak forces vs N_Fr (open: published Tables 6/3; filled: ours)",
          lambda: fig5(data, args.out)),
         ("fig6", "Fig. 6 static/dynamic split on R1", lambda: fig6(files, args.out)),
+        ("fig7", "Fig. 7 bidisperse forces on R1 and R2 (peaks against N_Fr between the 8 and "
+         "16 mm flows; raw histories)", lambda: fig7(files, data, args.out)),
         ("fig8", "Fig. 8 species split on R1 (bi, 45°)", lambda: fig8(files, args.out)),
         ("fig13", "Fig. 13 model verification (a run-up, b alpha_dyn)", lambda: fig13(data, args.out)),
         ("fig15", "Fig. 15 bidisperse flows vs model (8, 12, 16 mm)", lambda: fig15(data, args.out)),

@@ -178,6 +178,7 @@ void add_sweep(CLI::App& app) {
     sweep->add_option("--partition", so->partition, "Slurm partition (with --slurm)");
     sweep->add_option("--time-limit", so->time_limit, "Slurm time limit per task (with --slurm)");
     add_run_options(sweep, so->run);
+    sweep->get_option("--threads")->description("threads per case (the same as --threads-per-job)");
     sweep->callback([so, sweep]() {
         SweepOptions o = *so;
         // --threads (a run option) means threads per case here, as --threads-per-job does.

@@ -28,7 +28,7 @@ using engine::Vec3;
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Bump when the scene or a probe definition changes: results then read as stale.
-constexpr int kProbeVersion = 2;
+constexpr int kProbeVersion = 3;
 }  // namespace
 
 std::string parameter_key(const Case& c, const Fidelity& f) {
@@ -255,6 +255,7 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
         std::printf("%s: %zu spheres, fidelity %s (%s), dt %.3g s, dt/T_R %.3f, width %.1f m\n",
                     c.name.c_str(), pk.pos.size(), f.name.c_str(), profile_measurement(f).c_str(),
                     scene.sim->dt(), scene.dt_over_rayleigh, scene.width);
+    std::fflush(stdout);  // a log being followed (tail -f, a sweep's job log) shows the start now
     Progress progress(opt.verbose, wall0, packing_time);
     RunRecord rec;
     const std::string end_reason = time_loop(c, scene, probes, f, opt, every, progress, rec);

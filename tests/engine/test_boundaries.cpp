@@ -14,17 +14,6 @@
 
 using namespace bbtest;
 
-namespace {
-
-MaterialTable glass(PairInput pin) {
-    MaterialTable mt;
-    const int m = mt.add(Material{"glass", kRho, kE, kNu});
-    mt.set_pair(m, m, pin);
-    return mt;
-}
-
-}  // namespace
-
 // Test 7. A loaded contact across y = y_hi/y_lo gives the same force as the same pair in the
 // middle of the box, and its tangential spring survives a rebuild (which also wraps the particle
 // that has crossed y_hi).
@@ -174,6 +163,7 @@ TEST(Threads, OneAndTwoThreadsBitwiseIdentical) {
         cfg.y_hi = 0.03;
         cfg.threads = threads;
         cfg.parallel_min_particles = 0;  // small scenes run serially by default: force threads
+        cfg.adaptive_threads = false;    // and every step on 2 (not the guard's choice)
         cfg.ledger = true;
         cfg.skin = 1e-3;
         MaterialTable mt;
