@@ -25,7 +25,7 @@ std::vector<Probe> flow_probes() {
         {"m1/mass", "kg", m1, "mass in M1, per the paper's 0.3 m width", Scope::all},
         {"m1/h_f", "m", m1,
          "flow depth h_f = (2/N_p) sum z_i (\"Free-flow properties\"); NaN where M1 holds fewer "
-         "spheres than the choice m1_min (10 per 0.1 m period: saltating front particles alone)",
+         "spheres than the choice m1_min (one layer, 4 W / delta: saltating front particles alone)",
          Scope::all},
         {"m1/u_f", "m/s", m1, "flow velocity u_f = mean of the spheres' x velocities; NaN as h_f",
          Scope::all},
@@ -56,7 +56,7 @@ std::vector<Probe> flow_probes() {
 std::vector<Probe> row_probes() {
     std::vector<Probe> out;
     const std::string mean_doc =
-        "interval mean over (t - D, t], D the choice force_interval (1 ms by default): the impulse "
+        "interval mean over (t - D, t], D the choice force_interval (5 ms by default): the impulse "
         "of every step's force on the row (held over the step, split at bin edges) over D, per "
         "the paper's 0.3 m width";
     out.push_back({"mean/t", "s", "-",
@@ -363,10 +363,26 @@ double peak_at(const CaseView& v) {
     return coarse.size() < 4 ? kNaN : max_finite(exp::fft_smooth(coarse, paper::kSmoothPoints));
 }
 
+// The 5-point smoothed peak of the instantaneous samples kept every `Tenths` tenths of a ms: NaN
+// when that is not a whole multiple of the run's sampling interval.
+template <int Row, int Tenths>
+double instant_peak_at(const CaseView& v) {
+    const double every = Tenths * 1e-4 / v.attr("sample_interval");
+    if (!std::isfinite(every) || every < 0.5) return kNaN;
+    const long k = std::lround(every);
+    if (std::fabs(every - static_cast<double>(k)) > 1e-6) return kNaN;
+    const auto& f = v.s(rs<Row>("force", "_total"));
+    std::vector<double> kept;
+    for (size_t i = 0; i < f.size(); i += static_cast<size_t>(k)) kept.push_back(f[i]);
+    return kept.size() < 4 ? kNaN : max_finite(exp::fft_smooth(kept, paper::kSmoothPoints));
+}
+
+// F_R<n>_peak_mean_<interval> and F_R<n>_peak_inst_<interval>: the peak's sampling sensitivity
+// (the trade study's convergence table and the report's "A force that converges").
 template <int Row, int Tenths>
 void add_interval_peak(std::vector<Def>& d, const char* interval) {
-    const std::string name = std::string(Row == 1 ? "F_R1" : "F_R2") + "_peak_" + interval;
-    d.emplace_back(name.c_str(), "N", "maximum",
+    const std::string row = Row == 1 ? "F_R1" : "F_R2";
+    d.emplace_back((row + "_peak_mean_" + interval).c_str(), "N", "maximum",
                    "peak of the 5-point FFT smoothed row force, interval means over the stated "
                    "interval re-binned from the 0.1 ms fine series (the peak's sampling "
                    "sensitivity)")
@@ -374,6 +390,13 @@ void add_interval_peak(std::vector<Def>& d, const char* interval) {
         .home(Home::baffle)
         .reads({"series:" + rs<Row>("fine", "_total")})
         .of(peak_at<Row, Tenths>);
+    d.emplace_back((row + "_peak_inst_" + interval).c_str(), "N", "maximum",
+                   "peak of the 5-point FFT smoothed instantaneous samples kept every stated "
+                   "interval (NaN unless a whole multiple of the sampling interval)")
+        .scope(Scope::baffle)
+        .home(Home::baffle)
+        .reads({"series:" + rs<Row>("force", "_total")})
+        .of(instant_peak_at<Row, Tenths>);
 }
 
 template <int Row>

@@ -2,8 +2,7 @@
 // What the paper leaves open, as named options of the case scene (experiments/CHOICES.md for the
 // rule behind each default). Every choice is part of a result's parameter key and is written to
 // the results file's `choices` attribute; `--choice name=value` (run, sweep) and a trade rung's
-// "choices" override set them. The defaults are the code's behaviour before the choices were
-// options.
+// "choices" override set them. The defaults are the ones CHOICES.md's rules pick.
 #include <string>
 #include <vector>
 
@@ -18,10 +17,11 @@ struct Choices {
     double gate_speed = 0;
     // M1's minimum content for h_f, u_f, phi_f: spheres per 0.1 m period, or "layer" for one
     // particle layer over M1's base, N >= 4 W / delta (W the simulated width).
-    std::string m1_min = "10";
+    std::string m1_min = "layer";
     // The interval of the interval-mean row force whose 5-point smoothed peak is Tables 6 and 8
-    // (s); a multiple of the 0.1 ms fine base interval.
-    double force_interval = 1e-3;
+    // (s); a multiple of the 0.1 ms fine base interval. 5 ms: the smallest interval at which the
+    // peak moved by <= 10 % from 5 to 50 GPa (CHOICES.md, "force sampling").
+    double force_interval = 5e-3;
     // Rolling friction of the run: "type A" (EDEM's constant torque, Eq. 24) or "none" (mu_r = 0).
     std::string rolling = "type A";
     // Run-up: this percentile of the sphere tops z + r in a slab of `runup_slab` delta upstream of

@@ -63,13 +63,13 @@ TEST(Choices, RunUpPercentileSlabAndMinimumContent) {
 }
 
 TEST(Choices, M1MinimumContent) {
-    // 12 spheres in M1: h_f = 2 mean(z) = 2 (0.01 + 0.013 × 5.5) = 0.163 m with the default 10
-    // per period; NaN when 50 are needed, or one layer, 4 W / δ = 4 × 0.1 / 0.01 = 40.
-    EXPECT_NEAR(probe_at_start({}, "m1/h_f"), 0.163, 1e-12);
+    // 12 spheres in M1: h_f = 2 mean(z) = 2 (0.01 + 0.013 × 5.5) = 0.163 m with 10 per period;
+    // NaN when 50 are needed, or one layer (the default), 4 W / δ = 4 × 0.1 / 0.01 = 40.
+    EXPECT_NEAR(probe_at_start({"m1_min=10"}, "m1/h_f"), 0.163, 1e-12);
     EXPECT_TRUE(std::isnan(probe_at_start({"m1_min=50"}, "m1/h_f")));
+    EXPECT_TRUE(std::isnan(probe_at_start({}, "m1/h_f")));
     EXPECT_TRUE(std::isnan(probe_at_start({"m1_min=layer"}, "m1/h_f")));
-    EXPECT_EQ(Choices::parse({"m1_min=layer"}).m1_min_count(find_case("mono-d10-a35-free"), 1),
-              40);
+    EXPECT_EQ(Choices::parse({"m1_min=layer"}).m1_min_count(find_case("mono-d10-a35-free"), 1), 40);
     EXPECT_EQ(Choices::parse({"m1_min=layer"}).m1_min_count(find_case("mono-d8-a35-free"), 3),
               150);  // 4 × 0.3 / 0.008
 }
@@ -161,8 +161,8 @@ TEST(Choices, ParsedNamedRecordedAndRoundTripped) {
     EXPECT_THROW(Choices::parse({"gate=fast"}), UserError);
     EXPECT_THROW(Choices::parse({"rolling=type B"}), UserError);
     EXPECT_THROW(Choices::parse({"gate_speed"}), UserError);
-    const Choices c = Choices::parse(
-        {"gate_speed=0.5", "m1_min=layer", "r2_layout=aligned", "static_speed=0.05"});
+    const Choices c =
+        Choices::parse({"gate_speed=0.5", "m1_min=50", "r2_layout=aligned", "static_speed=0.05"});
     EXPECT_EQ(c.non_default().size(), 4u);
     EXPECT_EQ(json::dump(Choices::parse(c.non_default()).to_json(), -1),
               json::dump(c.to_json(), -1));

@@ -32,7 +32,9 @@ TEST(Readme, RegistryTablesAreCurrent) {
         lw.clear();
     }
     EXPECT_TRUE(have == want) << "experiments/README.md's registry tables are stale (table line "
-                              << line << ": want\n" << lw << "\nhave\n" << lh
+                              << line << ": want\n"
+                              << lw << "\nhave\n"
+                              << lh
                               << "): replace the lines between its markers by `bafflebench "
                                  "metrics --markdown`";
 }

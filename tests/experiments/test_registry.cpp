@@ -152,11 +152,17 @@ TEST(Registry, RowForceRunUpAndJetMetrics) {
     EXPECT_HAND(m(v, "F_R1_peak_instant"), 3 * 138.097);
     EXPECT_HAND(m(v, "F_R1_peak_raw"), 419.054);
     // The fine series re-binned to 1 ms is the mean/ series again: the same peak.
-    EXPECT_HAND(m(v, "F_R1_peak_1ms"), 138.097);
+    EXPECT_HAND(m(v, "F_R1_peak_mean_1ms"), 138.097);
     // Re-binned to 10 ms (20 intervals), the cosine is still bin 8 (each 10 ms average is a
     // cosine at the group's centre, g + ½), above the 5-point cut-off 20/5 = 4 bins: removed,
     // with equal end means; the smoothed series is its mean, 100 N.
-    EXPECT_HAND(m(v, "F_R1_peak_10ms"), 100.0);
+    EXPECT_HAND(m(v, "F_R1_peak_mean_10ms"), 100.0);
+    // Instantaneous samples kept every interval: need the sampling interval (1 ms here); every
+    // sample at 1 ms is the instantaneous peak again, 0.5 ms is no multiple of it.
+    EXPECT_TRUE(std::isnan(m(v, "F_R1_peak_inst_1ms")));  // no sample_interval attribute
+    const metrics::MemoryCase vi(c, s, {{"sample_interval", 1e-3}});
+    EXPECT_HAND(m(vi, "F_R1_peak_inst_1ms"), 3 * 138.097);
+    EXPECT_TRUE(std::isnan(m(vi, "F_R1_peak_inst_0.5ms")));
     EXPECT_HAND(m(v, "R2_over_R1_force"), 0.45);
     EXPECT_HAND(m(v, "force_attenuation_R2"), 0.55);
     EXPECT_HAND(m(v, "raw_over_smoothed_R1"), 419.054 / 138.097);

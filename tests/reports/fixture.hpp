@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "catalog.hpp"
 #include "io/h5.hpp"
 #include "io/json.hpp"
+#include "registry.hpp"
 #include "results_file.hpp"
 
 namespace bbtest {
@@ -95,8 +97,15 @@ inline void write_case(const fs::path& dir, const std::string& name,
     r.fidelity = "quick";
     r.strings = {{"git_revision", "abc1234-test"}, {"machine", "fixture-host, 2 cores"}};
     r.numbers = {{"wall_time", 12.5}, {"E_0", 100.0}};
-    r.summary = summary;
     r.series = series(name.find("-baffle") != std::string::npos, name.rfind("bi", 0) == 0);
+    // As a run does: every metric the registry reduces from the series is stored (a results
+    // file's reader never re-reduces series), then the values this fixture sets by hand.
+    for (const auto& c : bb::exp::all_cases())
+        if (c.name == name)
+            for (const auto& [k, v] :
+                 bb::metrics::summarise(bb::metrics::MemoryCase(c, r.series, r.numbers, {})))
+                if (std::isfinite(v)) r.summary[k] = v;
+    for (const auto& [k, v] : summary) r.summary[k] = v;
     bb::results::write(path, r);
 }
 
