@@ -2,6 +2,7 @@
 #   make quick       the reduced study (installs dependencies first if missing)
 #   make test        build and run the fast tests (installs dependencies first if missing)
 #   make reproduce   the full 96-case study (FIDELITY=paper JOBS=1 by default)
+#   make reference   reports/reference/ from a finished study (FIDELITY=quick after its reproduce)
 #   make plan        what `make reproduce` would run, in what order, and its estimate (runs nothing)
 #   make bench       engine speed on the standard dense chute
 #   make deps        install the Debian packages we need (as root)
@@ -12,7 +13,7 @@ RESULTS  ?= results
 NPROC    := $(shell nproc 2>/dev/null || echo 2)
 BIN      := $(BUILD)/experiments/bafflebench
 
-.PHONY: all deps build test test-heavy quick reproduce plan bench format clean
+.PHONY: all deps build test test-heavy quick reproduce reference plan bench format clean
 
 all: build
 
@@ -50,6 +51,13 @@ else
 	$(BIN) fit --source results --results $(RESULTS) --json $(RESULTS)/fit.json
 	$(BIN) report --results $(RESULTS) --out reports/out
 endif
+
+# The committed "what you should get": reports/reference/ from the study in $(RESULTS) (run
+# `make reproduce FIDELITY=quick JOBS=2` first); a test fails while it is stale.
+reference: build
+	$(BIN) fit --source results --results $(RESULTS) --json $(RESULTS)/fit.json
+	$(BIN) report --results $(RESULTS) --out reports/out
+	$(BIN) reference --results $(RESULTS) --report reports/out --fidelity $(FIDELITY)
 
 plan: build
 	$(BIN) sweep --set full --fidelity $(FIDELITY) --jobs $(JOBS) --out $(RESULTS) --dry-run

@@ -19,6 +19,7 @@
 #include "flume.hpp"
 #include "io/error.hpp"
 #include "process.hpp"
+#include "reference.hpp"
 #include "reference_tables.hpp"
 #include "registry.hpp"
 #include "results_file.hpp"
@@ -218,6 +219,38 @@ void add_tradeoff(CLI::App& app) {
     trade->callback([to]() { run_tradeoff(*to); });
 }
 
+void add_reference(CLI::App& app) {
+    auto r = std::make_shared<ShipRequest>();
+    auto* cmd = app.add_subcommand(
+        "reference",
+        "Write reports/reference/ from a finished study: its report.md and diff.json, the fit, "
+        "cases.csv (every case's compared metrics, revision, fidelity, wall time, particle-steps) "
+        "and stamp.json (what it depends on). --check: say whether the committed one is stale.");
+    cmd->add_option("--results", r->results_dir, "folder of <case>.h5 results")
+        ->capture_default_str();
+    cmd->add_option("--report", r->report_dir, "folder of the report of those results")
+        ->capture_default_str();
+    cmd->add_option("--fit", r->fit_file, "fit output (default <results>/fit.json)");
+    cmd->add_option("--out", r->out_dir, "the reference folder")->capture_default_str();
+    cmd->add_option("--fidelity", r->fidelity, "the fidelity of the study")->capture_default_str();
+    auto check = std::make_shared<bool>(false);
+    cmd->add_flag("--check", *check, "check the reference folder against the code; write nothing");
+    cmd->callback([r, check]() {
+        if (!*check) {
+            std::cout << ship_reference(*r) << "\n";
+            return;
+        }
+        const auto stale = reference_staleness(r->out_dir, ref::reference_dir());
+        if (stale.empty()) {
+            std::cout << r->out_dir << " is current\n";
+            return;
+        }
+        std::string why;
+        for (const auto& s : stale) why += "\n  " + s;
+        throw UserError(r->out_dir + " is stale:" + why + "\nregenerate it: make reference");
+    });
+}
+
 }  // namespace
 
 void register_experiment_commands(CLI::App& app) {
@@ -227,6 +260,7 @@ void register_experiment_commands(CLI::App& app) {
     add_packing(app);
     add_sweep(app);
     add_tradeoff(app);
+    add_reference(app);
 }
 
 }  // namespace bb

@@ -1,0 +1,222 @@
+#include "reference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fidelity.hpp"
+#include "hash.hpp"
+#include "io/error.hpp"
+#include "reference_tables.hpp"
+#include "registry.hpp"
+#include "results_file.hpp"
+#include "run.hpp"
+
+namespace bb::exp {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) throw UserError("cannot read '" + p.string() + "'");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// Hash of every CSV of the published tables, tolerances and claims, by file name.
+std::string tables_hash(const std::string& reference_dir) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(reference_dir))
+        if (e.path().extension() == ".csv") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    Fnv64 h;
+    for (const auto& f : files) {
+        h.add(f.filename().string());
+        h.add(slurp(f));
+    }
+    return h.hex();
+}
+
+// The parameter key of a result at `f`, without the case name it starts with.
+std::string probes_key(const Fidelity& f) {
+    const std::string k = parameter_key(all_cases().front(), f);
+    const size_t sp = k.find(' ');
+    return sp == std::string::npos ? k : k.substr(sp + 1);
+}
+
+// The case metrics a table cell or a claim reads: the CSV's columns.
+std::vector<const metrics::Metric*> compared_metrics(const std::string& reference_dir) {
+    std::vector<const metrics::Metric*> out;
+    for (const auto& m : metrics::all())
+        if (!m.pair() && !metrics::feeds(m, reference_dir).empty()) out.push_back(&m);
+    return out;
+}
+
+std::string csv_field(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+std::string num(double v, const char* f = "%.6g") {
+    if (!std::isfinite(v)) return "";
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+    const fs::path part = p.string() + ".part";
+    {
+        std::ofstream out(part, std::ios::binary);
+        out << text;
+        out.flush();
+        if (!out) throw UserError("cannot write '" + part.string() + "'");
+    }
+    fs::rename(part, p);
+}
+
+struct CasesTable {
+    std::string csv;
+    int current = 0, missing = 0;
+    double wall = 0, particle_steps = 0;
+    std::vector<std::string> revisions;
+};
+
+CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::string& ref_dir) {
+    const auto cols = compared_metrics(ref_dir);
+    CasesTable t;
+    std::string& csv = t.csv;
+    csv = "case,state,fidelity,git_revision,wall_time_s,particle_steps,simulated_time_s,end_reason";
+    for (const auto* m : cols) csv += "," + m->name;
+    csv += "\n";
+    for (const Case& c : all_cases()) {
+        const std::string path = results::path_for(r.results_dir, c.name);
+        const results::Opened o = results::open(path, c.name);
+        const bool current = o.ok() && result_is_current(path, c, f);
+        csv += c.name + "," +
+               (current  ? "current"
+                : o.ok() ? "stale"
+                         : results::state_name(o.state));
+        if (!current) {
+            ++t.missing;
+            csv += std::string(6 + cols.size(), ',') + "\n";
+            continue;
+        }
+        ++t.current;
+        const auto& h = o.file->header();
+        auto s = [&](const char* k) {
+            const auto it = h.strings.find(k);
+            return it == h.strings.end() ? std::string() : it->second;
+        };
+        const std::string rev = s("git_revision");
+        if (std::find(t.revisions.begin(), t.revisions.end(), rev) == t.revisions.end())
+            t.revisions.push_back(rev);
+        t.wall += o.file->attr("wall_time");
+        t.particle_steps += o.file->attr("particle_steps");
+        std::vector<std::string> cells = {h.fidelity,
+                                          csv_field(rev),
+                                          num(o.file->attr("wall_time"), "%.1f"),
+                                          num(o.file->attr("particle_steps"), "%.4g"),
+                                          num(o.file->attr("simulated_time"), "%.4f"),
+                                          csv_field(s("end_reason"))};
+        for (const auto* m : cols) cells.push_back(num(o.file->metric(m->name)));
+        for (const auto& x : cells) csv.append(",").append(x);
+        csv += "\n";
+    }
+    return t;
+}
+
+}  // namespace
+
+json::Value reference_dependencies(const std::string& fidelity, const std::string& reference_dir) {
+    const Fidelity f = load_fidelity(fidelity);
+    return json::Object{
+        {"fidelity", fidelity},
+        {"probes_key", probes_key(f)},
+        {"definitions", hash_hex(json::dump(metrics::registry_json(reference_dir), -1))},
+        {"tables", tables_hash(reference_dir)},
+    };
+}
+
+std::vector<std::string> reference_staleness(const std::string& dir,
+                                             const std::string& reference_dir) {
+    const fs::path stamp = fs::path(dir) / "stamp.json";
+    if (!fs::exists(stamp)) return {"no " + stamp.string() + ": the reference was never made"};
+    json::Value s;
+    try {
+        s = json::parse_file(stamp.string());
+    } catch (const std::exception& e) {
+        return {stamp.string() + " is unreadable: " + e.what()};
+    }
+    if (!s.has("depends_on") || !s.at("depends_on").has("fidelity"))
+        return {stamp.string() + " has no depends_on.fidelity"};
+    const json::Value& was = s.at("depends_on");
+    const json::Value now = reference_dependencies(was.at("fidelity").string(), reference_dir);
+    static const std::vector<std::pair<std::string, std::string>> what = {
+        {"probes_key", "the probes, the profile or a choice's default changed"},
+        {"definitions", "a metric's definition (registry) changed"},
+        {"tables", "a published table, a tolerance or a claim (reference_tables/) changed"},
+    };
+    std::vector<std::string> out;
+    for (const auto& [k, why] : what)
+        if (!was.has(k) || !was.at(k).is_string() || was.at(k).string() != now.at(k).string())
+            out.push_back(k + ": " + why);
+    for (const char* file : {"report.md", "diff.json", "cases.csv"})
+        if (!fs::exists(fs::path(dir) / file)) out.push_back(std::string("no ") + file);
+    return out;
+}
+
+std::string ship_reference(const ShipRequest& r) {
+    const std::string ref_dir = ref::reference_dir();
+    const Fidelity f = load_fidelity(r.fidelity);
+    const fs::path report_md = fs::path(r.report_dir) / "report.md";
+    const fs::path diff = fs::path(r.report_dir) / "diff.json";
+    const fs::path fit =
+        r.fit_file.empty() ? fs::path(r.results_dir) / "fit.json" : fs::path(r.fit_file);
+    for (const auto& p : {report_md, diff, fit})
+        if (!fs::exists(p))
+            throw UserError("'" + p.string() +
+                            "' is missing: run `bafflebench fit` and `bafflebench report` on the "
+                            "results first (make reference does)");
+    // The report must be of these results: one made of another folder would not match cases.csv.
+    const CasesTable t = cases_table(r, f, ref_dir);
+    if (t.current == 0)
+        throw UserError("no current result at fidelity '" + r.fidelity + "' in '" + r.results_dir +
+                        "': nothing to ship");
+    fs::create_directories(r.out_dir);
+    const fs::path out(r.out_dir);
+    write_text(out / "report.md", slurp(report_md));
+    write_text(out / "diff.json", slurp(diff));
+    write_text(out / "fit.json", slurp(fit));
+    write_text(out / "cases.csv", t.csv);
+    json::Array revs;
+    for (const auto& v : t.revisions) revs.push_back(v);
+    const json::Value stamp = json::Object{
+        {"_comment",
+         "What this reference depends on. `ctest -R Reference` fails when any of depends_on "
+         "differs from the code and tables of now; regenerate with `make reference`."},
+        {"generated", now_utc()},
+        {"revisions", revs},
+        {"machine", machine()},
+        {"cases_current", t.current},
+        {"cases_missing", t.missing},
+        {"wall_time_s", t.wall},
+        {"particle_steps", t.particle_steps},
+        {"depends_on", reference_dependencies(r.fidelity, ref_dir)},
+    };
+    write_text(out / "stamp.json", json::dump(stamp) + "\n");
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "wrote %s: %d of %zu cases current at '%s', %.2f h of runs, %.3g particle-steps",
+                  r.out_dir.c_str(), t.current, all_cases().size(), r.fidelity.c_str(),
+                  t.wall / 3600, t.particle_steps);
+    return line;
+}
+
+}  // namespace bb::exp
