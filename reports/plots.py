@@ -44,6 +44,17 @@ def series(f, name):
     return f["timeseries/" + name][()]
 
 
+def row_force(f, part):
+    """(t, F) of a row force part ("R1_total", "R1_static", "R1_d8", ...): the interval means the
+    metrics read (mean/, at the comparison interval) when the file has them, else the
+    instantaneous samples (force/, files of earlier probes)."""
+    y = series(f, "mean/" + part)
+    if y is not None and series(f, "mean/t") is not None:
+        return series(f, "mean/t"), y
+    y = series(f, "force/" + part)
+    return (series(f, "t"), y) if y is not None else (None, None)
+
+
 def save(fig, out, pid):
     path = os.path.join(out, pid + ".png")
     fig.tight_layout()
@@ -93,14 +104,18 @@ def fig4(files, out):
         if raw is None:
             ax.text(0.5, 0.5, "not run", ha="center", transform=ax.transAxes)
             continue
-        t = series(f, "t")
-        ax.plot(t, raw, lw=0.5, c="0.6", label="raw")
-        sm = series(f, "force/R1_smoothed")
-        if sm is not None:
-            ax.plot(t, sm, c="C3", label="smoothed")
+        ax.plot(series(f, "t"), raw, lw=0.4, c="0.7", label="instantaneous samples")
+        tm, mean = row_force(f, "R1_total")
+        if series(f, "mean/R1_total") is not None:
+            ax.step(tm, mean, where="post", lw=0.7, c="C0", label="interval mean")
+        if series(f, "mean/R1_smoothed") is not None:
+            ax.plot(tm, series(f, "mean/R1_smoothed"), c="C3",
+                    label="5-pt smoothed interval mean (Tables 6, 8)")
+        elif series(f, "force/R1_smoothed") is not None:
+            ax.plot(series(f, "t"), series(f, "force/R1_smoothed"), c="C3", label="smoothed")
         ax.set_xlabel("t (s)")
         ax.set_ylabel("F on R1 (N)")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=7)
     return save(fig, out, "fig4"), ""
 
 
@@ -217,14 +232,12 @@ def fig6(files, out):
     fig, axes = plt.subplots(2, 2, figsize=(10, 7))
     for ax, f, c in zip(axes.flat, fs, cases):
         ax.set_title(c)
-        st = series(f, "force/R1_static")
-        if st is None:
+        if series(f, "force/R1_static") is None:
             ax.text(0.5, 0.5, "not run", ha="center", transform=ax.transAxes)
             continue
-        t = series(f, "t")
-        for k, lab in [("force/R1_total", "total"), ("force/R1_static", "static"),
-                       ("force/R1_dynamic", "dynamic")]:
-            y = series(f, k)
+        for k, lab in [("R1_total", "total"), ("R1_static", "static"),
+                       ("R1_dynamic", "dynamic")]:
+            t, y = row_force(f, k)
             if y is not None:
                 ax.plot(t, y, lw=0.7, label=lab)
         ax.set_xlabel("t (s)")
@@ -245,9 +258,8 @@ def fig8(files, out):
         if series(f, "force/R1_d8") is None:
             ax.text(0.5, 0.5, "not run", ha="center", transform=ax.transAxes)
             continue
-        t = series(f, "t")
-        for k, lab in [("force/R1_d8", "8 mm"), ("force/R1_d16", "16 mm")]:
-            y = series(f, k)
+        for k, lab in [("R1_d8", "8 mm"), ("R1_d16", "16 mm")]:
+            t, y = row_force(f, k)
             if y is not None:
                 ax.plot(t, y, lw=0.7, label=lab)
         ax.set_xlabel("t (s)")
