@@ -106,8 +106,9 @@ void check_start_state(const Simulation& sim, const std::vector<double>& xyz,
 }
 }  // namespace
 
-Simulation build_scene(const json::Value& scene) {
-    json::check_keys(scene, kSceneKeys, "scene");
+namespace {
+
+MaterialTable read_materials(const json::Value& scene) {
     MaterialTable mt;
     const auto& materials = scene.at("materials").array("materials");
     for (size_t k = 0; k < materials.size(); ++k) {
@@ -126,6 +127,10 @@ Simulation build_scene(const json::Value& scene) {
                         {p.get("restitution", 0.5), p.get("friction", 0.5),
                          p.get("rolling_friction", 0.0)});
         }
+    return mt;
+}
+
+SimulationConfig read_config(const json::Value& scene) {
     if (scene.has("record"))
         json::check_keys(scene.at("record"), {"interval", "walls", "particles", "energy"},
                          "record");
@@ -151,106 +156,132 @@ Simulation build_scene(const json::Value& scene) {
         cfg.outlet = true;
         cfg.outlet_x = scene.at("outlet_x").number("outlet_x");
     }
-    Simulation sim(mt, cfg);
-    auto check_pair = [&](int a, int b, const std::string& what) {
-        if (!mt.pair_set(a, b))
-            throw UserError(what + ": no `pairs` entry for materials '" + mt.material(a).name +
-                            "' and '" + mt.material(b).name + "'");
-    };
-    // The materials particles use, with how many particles each: every pair of them that can
-    // meet (two particles of one material, or one of each of two) and each with every wall
-    // material must have a `pairs` entry. A single particle needs no particle pair.
-    std::map<int, long long> particle_materials;
+    return cfg;
+}
+
+// The spheres a scene placed: with how many particles each material is used (every pair of
+// materials that can meet needs a `pairs` entry), and where each sphere came from, for the
+// start-state check.
+struct Placed {
+    std::map<int, long long> materials;
     std::vector<double> xyz, radii;
     std::vector<Origin> origin;
-    auto placed = [&](const Vec3& x, double r, const Origin& o) {
+    void add(const Vec3& x, double r, const Origin& o) {
         xyz.insert(xyz.end(), {x.x, x.y, x.z});
         radii.push_back(r);
         origin.push_back(o);
-    };
-    if (scene.has("particles")) {
-        const auto& list = scene.at("particles").array("particles");
-        for (size_t k = 0; k < list.size(); ++k) {
-            const auto& p = list[k];
-            const std::string what = entry("particles", k);
-            json::check_keys(p, {"pos", "radius", "material", "vel", "omega", "species"}, what);
-            const int m = material_index(mt, p, what);
-            particle_materials[m] += 1;
-            try {
-                const Vec3 x = vec(p.at("pos"), what + ".pos");
-                const double r = p.at("radius").number(what + ".radius");
-                sim.add_particle(x, r, m, static_cast<int>(p.get("species", 0.0)),
-                                 vec_or(p, "vel", {}), vec_or(p, "omega", {}));
-                placed(x, r, {false, k, 0});
-            } catch (const UserError& e) {
-                throw UserError(what + ": " + e.what());
-            }
+    }
+};
+
+void add_listed_particles(const json::Value& scene, const MaterialTable& mt, Simulation& sim,
+                          Placed& placed) {
+    if (!scene.has("particles")) return;
+    const auto& list = scene.at("particles").array("particles");
+    for (size_t k = 0; k < list.size(); ++k) {
+        const auto& p = list[k];
+        const std::string what = entry("particles", k);
+        json::check_keys(p, {"pos", "radius", "material", "vel", "omega", "species"}, what);
+        const int m = material_index(mt, p, what);
+        placed.materials[m] += 1;
+        try {
+            const Vec3 x = vec(p.at("pos"), what + ".pos");
+            const double r = p.at("radius").number(what + ".radius");
+            sim.add_particle(x, r, m, static_cast<int>(p.get("species", 0.0)), vec_or(p, "vel", {}),
+                             vec_or(p, "omega", {}));
+            placed.add(x, r, {false, k, 0});
+        } catch (const UserError& e) {
+            throw UserError(what + ": " + e.what());
         }
     }
-    if (scene.has("blocks")) {
-        const auto& list = scene.at("blocks").array("blocks");
-        long long total = static_cast<long long>(sim.particles().size());
-        for (size_t k = 0; k < list.size(); ++k) {
-            const auto& b = list[k];
-            const std::string what = entry("blocks", k);
-            json::check_keys(
-                b, {"lo", "hi", "radius", "material", "spacing", "jitter", "seed", "species"},
-                what);
-            const int m = material_index(mt, b, what);
-            const Vec3 lo = vec(b.at("lo"), what + ".lo"), hi = vec(b.at("hi"), what + ".hi");
-            const double r = b.at("radius").number(what + ".radius");
-            if (!(r > 0)) throw UserError(what + ".radius must be > 0");
-            const double s = b.get("spacing", 2.02 * r);
-            if (!(s >= 2 * r)) throw UserError(what + ".spacing must be >= the diameter");
-            const double jit = b.get("jitter", 0.0);
-            if (!(jit >= 0 && 2 * jit <= s - 2 * r))
-                throw UserError(what + ".jitter must be in [0, (spacing - diameter)/2]");
-            const long long count = block_count(lo, hi, r, s);
-            total += count;
-            if (total > kMaxSceneParticles)
-                throw UserError(what + " asks for " + std::to_string(count) +
-                                " spheres (scene total " + std::to_string(total) + ", limit " +
-                                std::to_string(kMaxSceneParticles) +
-                                "): enlarge the radius or spacing, or shrink the box");
-            particle_materials[m] += count;
-            std::mt19937_64 rng(static_cast<unsigned long>(b.get("seed", 1.0)));
-            std::uniform_real_distribution<double> u(-jit, jit);
-            const int species = static_cast<int>(b.get("species", 0.0));
-            size_t made = 0;
-            for (double z = lo.z + r; z <= hi.z - r + 1e-12; z += s)
-                for (double x = lo.x + r; x <= hi.x - r + 1e-12; x += s)
-                    for (double y = lo.y + r; y <= hi.y - r + 1e-12; y += s) {
-                        const Vec3 at{x + u(rng), y + u(rng), z};
-                        try {
-                            sim.add_particle(at, r, m, species);
-                        } catch (const UserError& e) {
-                            throw UserError("sphere " + std::to_string(made) + " of " + what +
-                                            ": " + e.what());
-                        }
-                        placed(at, r, {true, k, made++});
+}
+
+void add_blocks(const json::Value& scene, const MaterialTable& mt, Simulation& sim,
+                Placed& placed) {
+    if (!scene.has("blocks")) return;
+    const auto& list = scene.at("blocks").array("blocks");
+    long long total = static_cast<long long>(sim.particles().size());
+    for (size_t k = 0; k < list.size(); ++k) {
+        const auto& b = list[k];
+        const std::string what = entry("blocks", k);
+        json::check_keys(
+            b, {"lo", "hi", "radius", "material", "spacing", "jitter", "seed", "species"}, what);
+        const int m = material_index(mt, b, what);
+        const Vec3 lo = vec(b.at("lo"), what + ".lo"), hi = vec(b.at("hi"), what + ".hi");
+        const double r = b.at("radius").number(what + ".radius");
+        if (!(r > 0)) throw UserError(what + ".radius must be > 0");
+        const double s = b.get("spacing", 2.02 * r);
+        if (!(s >= 2 * r)) throw UserError(what + ".spacing must be >= the diameter");
+        const double jit = b.get("jitter", 0.0);
+        if (!(jit >= 0 && 2 * jit <= s - 2 * r))
+            throw UserError(what + ".jitter must be in [0, (spacing - diameter)/2]");
+        const long long count = block_count(lo, hi, r, s);
+        total += count;
+        if (total > kMaxSceneParticles)
+            throw UserError(what + " asks for " + std::to_string(count) + " spheres (scene total " +
+                            std::to_string(total) + ", limit " +
+                            std::to_string(kMaxSceneParticles) +
+                            "): enlarge the radius or spacing, or shrink the box");
+        placed.materials[m] += count;
+        std::mt19937_64 rng(static_cast<unsigned long>(b.get("seed", 1.0)));
+        std::uniform_real_distribution<double> u(-jit, jit);
+        const int species = static_cast<int>(b.get("species", 0.0));
+        size_t made = 0;
+        for (double z = lo.z + r; z <= hi.z - r + 1e-12; z += s)
+            for (double x = lo.x + r; x <= hi.x - r + 1e-12; x += s)
+                for (double y = lo.y + r; y <= hi.y - r + 1e-12; y += s) {
+                    const Vec3 at{x + u(rng), y + u(rng), z};
+                    try {
+                        sim.add_particle(at, r, m, species);
+                    } catch (const UserError& e) {
+                        throw UserError("sphere " + std::to_string(made) + " of " + what + ": " +
+                                        e.what());
                     }
-        }
+                    placed.add(at, r, {true, k, made++});
+                }
     }
-    for (const auto& [a, na] : particle_materials)
-        for (const auto& [b, nb] : particle_materials)
-            if (a != b || na > 1) check_pair(a, b, "particles");
-    if (scene.has("walls"))
-        for (const auto& w : scene.at("walls").array("walls")) {
-            json::check_keys(w, {"type", "point", "normal", "lo", "hi", "material", "tag"},
-                             "walls");
-            const int m = material_index(mt, w, "walls");
-            for (const auto& [pm, count] : particle_materials) check_pair(pm, m, "walls");
-            const std::string type = w.at("type").string("walls.type");
-            const std::string tag = w.get("tag", std::string("wall"));
-            if (type == "plane")
-                sim.add_plane(vec(w.at("point"), "walls.point"),
-                              vec(w.at("normal"), "walls.normal"), m, tag);
-            else if (type == "box")
-                sim.add_box(vec(w.at("lo"), "walls.lo"), vec(w.at("hi"), "walls.hi"), m, tag);
-            else
-                throw UserError("walls.type: '" + type + "' is not plane or box");
-        }
-    check_start_state(sim, xyz, radii, origin);
+}
+
+void check_pair(const MaterialTable& mt, int a, int b, const std::string& what) {
+    if (!mt.pair_set(a, b))
+        throw UserError(what + ": no `pairs` entry for materials '" + mt.material(a).name +
+                        "' and '" + mt.material(b).name + "'");
+}
+
+void add_walls(const json::Value& scene, const MaterialTable& mt, Simulation& sim,
+               const Placed& placed) {
+    if (!scene.has("walls")) return;
+    for (const auto& w : scene.at("walls").array("walls")) {
+        json::check_keys(w, {"type", "point", "normal", "lo", "hi", "material", "tag"}, "walls");
+        const int m = material_index(mt, w, "walls");
+        for (const auto& [pm, count] : placed.materials) check_pair(mt, pm, m, "walls");
+        const std::string type = w.at("type").string("walls.type");
+        const std::string tag = w.get("tag", std::string("wall"));
+        if (type == "plane")
+            sim.add_plane(vec(w.at("point"), "walls.point"), vec(w.at("normal"), "walls.normal"), m,
+                          tag);
+        else if (type == "box")
+            sim.add_box(vec(w.at("lo"), "walls.lo"), vec(w.at("hi"), "walls.hi"), m, tag);
+        else
+            throw UserError("walls.type: '" + type + "' is not plane or box");
+    }
+}
+
+}  // namespace
+
+Simulation build_scene(const json::Value& scene) {
+    json::check_keys(scene, kSceneKeys, "scene");
+    const MaterialTable mt = read_materials(scene);
+    Simulation sim(mt, read_config(scene));
+    Placed placed;
+    add_listed_particles(scene, mt, sim, placed);
+    add_blocks(scene, mt, sim, placed);
+    // Every pair of particle materials that can meet (two particles of one material, or one of
+    // each of two) needs a `pairs` entry; a single particle needs none.
+    for (const auto& [a, na] : placed.materials)
+        for (const auto& [b, nb] : placed.materials)
+            if (a != b || na > 1) check_pair(mt, a, b, "particles");
+    add_walls(scene, mt, sim, placed);
+    check_start_state(sim, placed.xyz, placed.radii, placed.origin);
     return sim;
 }
 
