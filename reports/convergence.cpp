@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "paper.hpp"
 #include "report.hpp"
 
 namespace bb::report {
@@ -22,7 +23,8 @@ std::string force_peak_metric(const std::string& row, const std::string& kind, d
 
 namespace {
 
-constexpr double kHard = 50e9, kSoft = 5e9;  // the stiffnesses the rule compares (Pa)
+// The stiffnesses the rule compares (Pa): the paper's and a tenth of it.
+constexpr double kHard = paper::kParticleYoung, kSoft = paper::kParticleYoung / 10;
 
 bool same_young(double a, double b) { return std::fabs(a - b) <= 1e-6 * std::fabs(b); }
 

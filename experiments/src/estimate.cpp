@@ -10,6 +10,7 @@
 #include "flume.hpp"
 #include "io/error.hpp"
 #include "io/json.hpp"
+#include "paper.hpp"
 #include "results_file.hpp"
 #include "tradeoff.hpp"
 #include "validate.hpp"
@@ -110,7 +111,7 @@ Measurements::Measurements(const std::string& results_dir) {
 }
 
 Rate Measurements::rate(const Case& c, const Fidelity& f, int threads) const {
-    const double E = 50e9 * f.young_factor();
+    const double E = paper::kParticleYoung * f.young_factor();
     // A rate per particle-step depends on the stiffness (through Δt, how far particles move
     // between rebuilds) and the skin, not on the width (which sets how many particles there are).
     auto same_profile = [&](const Run& r) {

@@ -312,3 +312,33 @@ TEST(Registry, EveryMetricIsDocumentedAndEveryReadIsKnown) {
         EXPECT_TRUE(found) << q;
     }
 }
+
+TEST(Registry, RunUpStartIsTheFirstRunUpAboveTheFreeTwinsDepth) {
+    // Baffle run-up rising 12 mm per 0.1 s sample from t = 0; the free twin's h_f_max 0.050 m:
+    // the first sample above it is t = 0.5 s (0.060 m; 0.048 m at 0.4 s). The 2 δ rule
+    // (0.020 m: first above at t = 0.2 s, 0.024 m) is the information metric, not this one.
+    const exp::Case& b = exp::find_case("mono-d10-a35-baffle");
+    const exp::Case& f = exp::find_case("mono-d10-a35-free");
+    metrics::Series s;
+    for (int i = 0; i <= 10; ++i) {
+        s["t"].push_back(0.1 * i);
+        s["runup/R1"].push_back(0.012 * i);
+    }
+    const metrics::MemoryCase baffle(b, s, {}, {});
+    const metrics::MemoryCase free(f, {}, {}, {{"h_f_max", 0.050}});
+    const metrics::CaseLookup lookup = [&](const std::string& n) -> const metrics::CaseView* {
+        return n == b.name ? &baffle : n == f.name ? &free : nullptr;
+    };
+    EXPECT_HAND(metrics::value("t_runup_start", b.name, lookup).value_or(kNaN), 0.5);
+    EXPECT_HAND(baffle.metric("t_runup_above_2delta"), 0.2);
+    // No free twin, or a run-up that never reaches its depth: no start.
+    const metrics::CaseLookup alone = [&](const std::string& n) -> const metrics::CaseView* {
+        return n == b.name ? &baffle : nullptr;
+    };
+    EXPECT_TRUE(std::isnan(metrics::value("t_runup_start", b.name, alone).value_or(kNaN)));
+    const metrics::MemoryCase deep(f, {}, {}, {{"h_f_max", 0.5}});
+    const metrics::CaseLookup deep_twin = [&](const std::string& n) -> const metrics::CaseView* {
+        return n == b.name ? &baffle : n == f.name ? &deep : nullptr;
+    };
+    EXPECT_TRUE(std::isnan(metrics::value("t_runup_start", b.name, deep_twin).value_or(kNaN)));
+}
