@@ -47,7 +47,7 @@ std::string run_cli(const std::string& line, std::string* out = nullptr) {
 }
 
 // T_R = π R sqrt(ρ/G) / (0.1631 ν + 0.8766), G = E / (2 (1 + ν)), written out here from the
-// formula (DESIGN of the contact law; Rayleigh wave speed approximation) rather than taken from
+// formula (engine/README.md, the Rayleigh time step) rather than taken from
 // the engine. Smoke/quick: the particle modulus is 50 GPa x 1e-3 = 50 MPa, at the floor.
 double rayleigh_by_hand(double radius) {
     const double E = 5e7, nu = 0.12, rho = 2650;
@@ -277,4 +277,23 @@ TEST(Sweep, ChecksEveryCaseFirstAndDryRunStartsNothing) {
     for (size_t k = 1; k < p.entries.size(); ++k)
         EXPECT_GE(p.entries[k - 1].estimate.wall_s, p.entries[k].estimate.wall_s);
     fs::remove_all(dir);
+}
+
+TEST(RunChecks, AMisspeltProfileKeyIsRefusedWithTheNearestName) {
+    // A fidelity.json whose paper profile spells young_scale "young_scal":
+    // loading it names the profile, the key and the nearest valid key instead of silently
+    // running at the default stiffness (1.0, the paper's).
+    const auto dir = bb::test::scratch_dir("fidelity_key");
+    const std::string src = bb::exp::experiments_dir() + "/fidelity.json";
+    std::string text = bb::test::read_all(src);
+    const size_t at = text.find("\"young_scale\"", text.find("\"paper\": {"));
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 13, "\"young_scal\"");
+    std::ofstream(dir / "fidelity.json") << text;
+    setenv("BAFFLEBENCH_EXPERIMENTS_DIR", dir.c_str(), 1);
+    const std::string m = bb::test::message_of([] { bb::exp::load_fidelity("paper"); });
+    unsetenv("BAFFLEBENCH_EXPERIMENTS_DIR");
+    EXPECT_NE(m.find("young_scal"), std::string::npos) << m;
+    EXPECT_NE(m.find("young_scale"), std::string::npos) << m;
+    EXPECT_NE(m.find("fidelity.json"), std::string::npos) << m;
 }
