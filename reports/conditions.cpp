@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "text.hpp"
+
 namespace bb::report {
 
 namespace {
@@ -145,10 +147,22 @@ std::vector<Conditions::Line> Conditions::lines() const {
     }
     l.push_back({"Fidelity", fidelity.text() + (measured.empty() ? "" : " — " + measured),
                  !fidelity.agree()});
-    l.push_back({"Force probe",
-                 sample_interval.by_value.empty() ? "sampling interval not recorded"
-                                                  : "sampled every " + sample_interval.text(),
-                 !sample_interval.agree()});
+    // The Table 6/8 peaks read the interval means over the choice force_interval; the
+    // instantaneous samples (raw plots) come every sampling interval.
+    const auto fi = choices.find("force_interval");
+    std::string force = sample_interval.by_value.empty()
+                            ? "sampling interval not recorded"
+                            : "instantaneous samples every " + sample_interval.text();
+    bool force_split = !sample_interval.agree();
+    if (fi != choices.end() && !fi->second.by_value.empty()) {
+        std::string mean = fi->second.text();
+        if (fi->second.agree() && fi->second.unrecorded.empty())
+            if (const auto v = text::parse_num(fi->second.by_value.begin()->first)) mean = ms(*v);
+        force =
+            "peaks of the 5-point smoothed interval mean over " + mean + " (Tables 6, 8); " + force;
+        force_split = force_split || !fi->second.agree();
+    }
+    l.push_back({"Force probe", force, force_split});
     if (choices.empty() && choices_prose.by_value.empty())
         l.push_back({"Choices", "not recorded by the results files", false});
     std::string agreed, split;

@@ -149,7 +149,8 @@ TEST(FirstScreen, ConditionsSayWhenCasesDisagree) {
     EXPECT_EQ(lines[0].label, "Fidelity");
     EXPECT_TRUE(lines[0].disagree);
     EXPECT_EQ(lines[1].text,
-              "sampled every cases disagree: 1 ms (3 cases: a, b, d); 2 ms (1 case: c)");
+              "instantaneous samples every cases disagree: 1 ms (3 cases: a, b, d); 2 ms (1 case: "
+              "c)");
     EXPECT_EQ(lines[2].label, "Choices that differ");
     EXPECT_EQ(lines[2].text,
               "gate: cases disagree: at once (2 cases: a, b); lifted at 1 m/s (1 case: c); not "
@@ -160,9 +161,22 @@ TEST(FirstScreen, ConditionsSayWhenCasesDisagree) {
     const auto same = bb::report::run_conditions(cases, bb::report::TradeSet{}).lines();
     ASSERT_EQ(same.size(), 3u);
     EXPECT_EQ(same[0].text, "quick (2 cases) — quick: not yet measured");
-    EXPECT_EQ(same[1].text, "sampled every 1 ms (2 cases)");
+    EXPECT_EQ(same[1].text, "instantaneous samples every 1 ms (2 cases)");
     EXPECT_EQ(same[2].text, "gate: at once · r2.arrangement: staggered (every case)");
     EXPECT_FALSE(same[2].disagree);
+    // The comparison interval of the force peaks, a recorded choice, leads the force line.
+    const std::string with_interval =
+        R"({"force_interval": 0.005, "gate": "at once", "r2": {"arrangement": "staggered"}})";
+    cases["a"] = finished("a", "quick", 1e-3, with_interval);
+    cases["b"] = finished("b", "quick", 1e-3, with_interval);
+    const auto fl = bb::report::run_conditions(cases, bb::report::TradeSet{}).lines();
+    ASSERT_GE(fl.size(), 2u);
+    EXPECT_EQ(fl[1].text,
+              "peaks of the 5-point smoothed interval mean over 5 ms (Tables 6, 8); instantaneous "
+              "samples every 1 ms (2 cases)");
+    EXPECT_FALSE(fl[1].disagree);
+    cases["a"] = finished("a", "quick", 1e-3, staggered);
+    cases["b"] = finished("b", "quick", 1e-3, staggered);
     // Choices written as one text (the older results format) are kept whole.
     cases["a"].root_strings["choices"] = "M1: x in [x_R1 - 4 delta, x_R1) ...";
     const auto prose = bb::report::run_conditions(cases, bb::report::TradeSet{});
