@@ -25,6 +25,8 @@ namespace {
 
 // The stiffnesses the rule compares (Pa): the paper's and a tenth of it.
 constexpr double kHard = paper::kParticleYoung, kSoft = paper::kParticleYoung / 10;
+// The cases the rule is measured on (experiments/CHOICES.md, force sampling).
+constexpr const char* kRuleCases[] = {"mono-d10-a35-baffle", "mono-d7-a45-baffle"};
 
 bool same_young(double a, double b) { return std::fabs(a - b) <= 1e-6 * std::fabs(b); }
 
@@ -107,9 +109,17 @@ void apply_rule(ConvergenceCase& c, const std::vector<ConvergenceCase>& all) {
     }
     bool judged = false;
     for (const auto& [ms, m] : c.meets) judged = judged || m.has_value();
-    if (c.pick_ms)
+    if (c.pick_ms) {
         c.pick_note = ms_text(*c.pick_ms) + ": the smallest interval meeting the rule here";
-    else if (!judged)
+        // The rule compares two stiffnesses; a longer interval that fails it shows the peak has
+        // not settled at the pick, the two agree by coincidence.
+        std::vector<std::string> longer;
+        for (const auto& [ms, m] : c.meets)
+            if (ms > *c.pick_ms && m.has_value() && !*m) longer.push_back(ms_text(ms));
+        if (!longer.empty())
+            c.pick_note += " (not met at the longer " + join(longer) +
+                           ": met by coincidence, not convergence)";
+    } else if (!judged)
         c.pick_note = "not judged: " + c.why_not_judged.begin()->second;
     else
         c.pick_note = "no interval meets the rule here" +
@@ -140,6 +150,18 @@ Convergence force_convergence(const TradeSet& set) {
         for (const auto& c : out.cases) names.push_back(c.case_name);
         out.pick_note = ms_text(ms) + ": the smallest interval meeting the rule on every case " +
                         "of the table (" + join(names) + ")";
+        // experiments/CHOICES.md names the cases the rule is measured on.
+        std::vector<std::string> missing;
+        for (const char* k : kRuleCases)
+            if (std::none_of(out.cases.begin(), out.cases.end(),
+                             [&](const ConvergenceCase& c) { return c.case_name == k; }))
+                missing.push_back(k);
+        if (!missing.empty())
+            out.pick_note += "; the rule also needs " + join(missing) +
+                             ", which has no stiffness rungs with interval peaks: not applied yet";
+        for (const auto& c : out.cases)
+            if (c.pick_note.find("coincidence") != std::string::npos)
+                out.pick_note += "; " + c.case_name + ": " + c.pick_note;
         return out;
     }
     std::vector<std::string> undecided;

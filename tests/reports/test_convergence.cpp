@@ -144,3 +144,33 @@ TEST(Convergence, TheSectionAndDiffJson) {
 }
 
 }  // namespace
+
+TEST(Convergence, APickByCoincidenceAndAMissingRuleCaseAreSaid) {
+    // The numbers of our own 10 mm 35° trade study, rounded: 50 GPa 430 320 270 212 191, 5 GPa
+    // 470 384 295 205 189 -> 9.3 %, 20 %, 9.3 %, 3.3 %, 1.0 %; scatter 14 18 14 11 5 %. 0.5 ms
+    // meets the rule although 1 ms does not; the 7 mm 45° case the rule also names is absent.
+    const auto root = bbtest::fresh_dir("convergence_coincidence");
+    bbtest::write_trade_file(
+        root / "results", "mono-d10-a35-baffle",
+        {{"E50GPa", "young", "", 5e10, 1, peaks({430, 320, 270, 212, 191}), {}},
+         {"E5GPa", "young", "E50GPa", 5e9, 1, peaks({470, 384, 295, 205, 189}), {}},
+         {"seed2",
+          "realisation",
+          "E50GPa",
+          5e7,
+          1,
+          {},
+          r1_effects({0.14, 0.18, 0.14, 0.11, 0.05})}});
+    const auto c = bb::report::force_convergence(
+        bb::report::find_tradeoffs((root / "results").string(), (root / "none").string()));
+    ASSERT_EQ(c.cases.size(), 1u);
+    EXPECT_EQ(c.cases[0].meets.at(1), false);
+    ASSERT_TRUE(c.pick_ms);
+    EXPECT_EQ(*c.pick_ms, 0.5);
+    EXPECT_NE(c.cases[0].pick_note.find("not met at the longer 1 ms: met by coincidence"),
+              std::string::npos)
+        << c.cases[0].pick_note;
+    EXPECT_NE(c.pick_note.find("the rule also needs mono-d7-a45-baffle"), std::string::npos)
+        << c.pick_note;
+    EXPECT_NE(c.pick_note.find("not applied yet"), std::string::npos) << c.pick_note;
+}
