@@ -218,10 +218,12 @@ TEST(Estimates, TheTradeStudysRungOfTheProfileIsTheRate) {
     const Measurements m(dir.string());
     const Case& c = find_case("mono-d10-a35-baffle");
     const Rate r = m.rate(c, load_fidelity("quick"), 1);
-    EXPECT_NEAR(r.per_s, 852489595 / 144.5264412, 1);
+    // The committed quick rung: 841,633,138 particle-steps in 410.262556947 s (a contended
+    // machine: the rate a user's estimate starts from is what was measured, not a benchmark).
+    EXPECT_NEAR(r.per_s, 841633138 / 410.262556947, 1);
     EXPECT_TRUE(has(r.source, "rung 'quick' of mono-d10-a35-baffle")) << r.source;
     std::string source;
-    // T of that run: 852,489,595 x 3.162e-5 s / 9,610 spheres = 2.8 s (of 5 s): the median of
+    // T of that run: 841,633,138 x 3.162e-5 s / 9,609 spheres = 2.8 s (of 5 s): the median of
     // the case's trade-study runs is near it.
     const double T = m.run_time(c, load_fidelity("quick"), source);
     EXPECT_GT(T, 2.0);
