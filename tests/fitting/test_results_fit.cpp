@@ -9,11 +9,11 @@
 #include <map>
 #include <string>
 
+#include "fit_file.hpp"
 #include "io/error.hpp"
 #include "io/h5.hpp"
 #include "io/json.hpp"
 #include "jet_model.hpp"
-#include "fit_file.hpp"
 #include "results_fit.hpp"
 
 using namespace bb;
@@ -302,6 +302,6 @@ TEST(ResultsFit, FitJsonIsTypedByCoefficientName) {
     EXPECT_DOUBLE_EQ(swapped.apply().psi_m_c, 0.0388);
     EXPECT_DOUBLE_EQ(swapped.apply().psi_m_d, 0.26);
     EXPECT_THROW(fit::read_fit_file(json::parse(R"({"format_version":1})")), UserError);
-    EXPECT_FALSE(fit::read_fit_file(json::parse(R"({"alpha0":{"coefficients":{"a":9}}})"))
-                     .problems.empty());
+    EXPECT_FALSE(
+        fit::read_fit_file(json::parse(R"({"alpha0":{"coefficients":{"a":9}}})")).problems.empty());
 }
