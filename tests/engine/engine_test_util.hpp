@@ -34,6 +34,23 @@ inline MaterialTable glass(const PairInput& pin) {
     return mt;
 }
 
+// The small periodic chute of the thread tests: gravity tilted downslope, y periodic over
+// 6 cm, the ledger on, and `threads` forced even for a scene this small; `adaptive` lets the
+// thread guard choose instead of running every step on all of them.
+inline SimulationConfig threaded_chute_config(int threads, bool adaptive) {
+    SimulationConfig cfg;
+    cfg.dt = 4e-6;
+    cfg.gravity = Vec3{4, 0, -9};
+    cfg.periodic_y = true;
+    cfg.y_lo = -0.03;
+    cfg.y_hi = 0.03;
+    cfg.threads = threads;
+    cfg.parallel_min_particles = 0;
+    cfg.adaptive_threads = adaptive;
+    cfg.ledger = true;
+    return cfg;
+}
+
 inline double sphere_mass(double r, double rho = kRho) {
     return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
 }

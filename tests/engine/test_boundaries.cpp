@@ -155,16 +155,8 @@ TEST(Outlet, RemovesAndBooksEnergy) {
 // Test 11. 1 and 2 threads, bitwise.
 TEST(Threads, OneAndTwoThreadsBitwiseIdentical) {
     auto run = [](int threads) {
-        SimulationConfig cfg;
-        cfg.dt = 4e-6;
-        cfg.gravity = Vec3{4, 0, -9};
-        cfg.periodic_y = true;
-        cfg.y_lo = -0.03;
-        cfg.y_hi = 0.03;
-        cfg.threads = threads;
-        cfg.parallel_min_particles = 0;  // small scenes run serially by default: force threads
-        cfg.adaptive_threads = false;    // and every step on 2 (not the guard's choice)
-        cfg.ledger = true;
+        // Every step on `threads` (not the thread guard's choice).
+        SimulationConfig cfg = threaded_chute_config(threads, false);
         cfg.skin = 1e-3;
         MaterialTable mt;
         const int m = mt.add(Material{"glass", kRho, kE, kNu});

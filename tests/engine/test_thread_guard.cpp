@@ -53,20 +53,8 @@ TEST(ThreadGuard, RunsOnTheFasterAndProbesEveryPeriod) {
 
 TEST(ThreadGuard, SteeredRunIsBitwiseTheFixedRun) {
     auto run = [](int threads, bool adaptive) {
-        SimulationConfig cfg;
-        cfg.dt = 4e-6;
-        cfg.gravity = Vec3{4, 0, -9};
-        cfg.periodic_y = true;
-        cfg.y_lo = -0.03;
-        cfg.y_hi = 0.03;
-        cfg.threads = threads;
-        cfg.parallel_min_particles = 0;
-        cfg.adaptive_threads = adaptive;
-        cfg.ledger = true;
-        MaterialTable mt;
-        const int m = mt.add(Material{"glass", kRho, kE, kNu});
-        mt.set_pair(m, m, PairInput{0.5, 0.7, 0.06});
-        Simulation sim(mt, cfg);
+        const int m = 0;  // glass(), the only material
+        Simulation sim(glass(PairInput{0.5, 0.7, 0.06}), threaded_chute_config(threads, adaptive));
         sim.add_plane(Vec3{0, 0, 0}, Vec3{0, 0, 1}, m, "floor");
         std::mt19937_64 rng(2);
         std::uniform_real_distribution<double> U(-1, 1);
@@ -82,10 +70,7 @@ TEST(ThreadGuard, SteeredRunIsBitwiseTheFixedRun) {
     // The states differ only in RunStats (timings, threads_used); compare the particles'
     // trajectories through a restored copy's arrays instead of the raw bytes.
     auto arrays = [](const std::string& state) {
-        MaterialTable mt;
-        const int m = mt.add(Material{"glass", kRho, kE, kNu});
-        mt.set_pair(m, m, PairInput{0.5, 0.7, 0.06});
-        Simulation s(mt, SimulationConfig{});
+        Simulation s(glass(PairInput{0.5, 0.7, 0.06}), SimulationConfig{});
         s.restore_state(state);
         const auto& p = s.particles();
         std::vector<double> v;
