@@ -100,8 +100,23 @@ int Simulation::add_wall(Wall w, int material, const std::string& tag) {
     w.ledger_class = ledger_.class_for(tag);
     walls_.push_back(w);
     loads_.emplace_back();
-    need_rebuild_ = true;
+    // Into a running simulation (list and wall slots built), a wall that no particle could have
+    // had in a wall slot at the last refresh (every particle, at its position then, farther from
+    // it than its radius plus the skin) changes nothing until the next refresh, exactly as if it
+    // had been there all along: the slots stay. That is how a baffle row is added in front of an
+    // approaching flow (the harness's shared approach) without perturbing the run. A wall within
+    // reach needs the slots refreshed, not the pair list rebuilt.
+    if (!need_rebuild_ && within_reach_at_last_refresh(w)) need_wall_slots_ = true;
     return static_cast<int>(walls_.size() - 1);
+}
+
+bool Simulation::within_reach_at_last_refresh(const Wall& w) const {
+    for (size_t i = 0; i < p_.size(); ++i) {
+        double dist;
+        Vec3 nn;
+        if (wall_gap(w, p_.pos_at_walls[i], p_.radius[i] + cfg_.skin, dist, nn)) return true;
+    }
+    return false;
 }
 
 void Simulation::remove_wall(int wall) {

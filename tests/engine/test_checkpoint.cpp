@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -140,6 +141,41 @@ TEST(Checkpoint, RestoredRunContinuesBitwiseWithWallsAddedAfter) {
             EXPECT_GT(straight.ledger().dissipated(3), 0.0);  // the baffles were hit
         }
     }
+}
+
+// The shared approach of the harness adds the baffle rows to a run of the free flow before the
+// front can reach them. A wall added out of every particle's reach (radius plus skin from where
+// each was at the last wall-slot refresh) must leave the run bit for bit as if the wall had been
+// there from the start, through the impact on it; a wall added within reach must be felt at once.
+TEST(Checkpoint, AWallAddedOutOfReachIsAsIfThereFromTheStart) {
+    Simulation early = approach(1);
+    add_baffles(early);  // from t = 0
+    Simulation late = approach(1);
+    early.step(1000);
+    late.step(1000);
+    add_baffles(late);  // the front is ~2 cm from the baffles' face, reach is 6 mm
+    early.step(1);
+    late.step(1);
+    // Nothing forced: the same refreshes and rebuilds as the run that had the walls all along.
+    EXPECT_EQ(late.stats().wall_refreshes, early.stats().wall_refreshes);
+    EXPECT_EQ(late.stats().rebuilds, early.stats().rebuilds);
+    early.step(4499);
+    late.step(4499);
+    EXPECT_EQ(differences(early, late), 0);
+    expect_same_ledger_and_counters(early, late);
+    EXPECT_GT(early.ledger().dissipated(3), 0.0);  // the baffles were hit, after the add
+}
+
+TEST(Checkpoint, AWallAddedWithinReachIsFeltAtTheNextStep) {
+    Simulation sim = approach(1);
+    sim.step(200);
+    // A box whose face cuts 0.3 mm into the front-most sphere (6 % of its radius).
+    double front = -1;
+    for (size_t i = 0; i < sim.particles().size(); ++i)
+        front = std::max(front, sim.particles().pos[i].x + sim.particles().radius[i]);
+    const int w = sim.add_box(Vec3{front - 3e-4, -1, 0}, Vec3{front + 0.01, 1, 0.3}, 1, "baffle");
+    sim.step(1);
+    EXPECT_GT(sim.wall_load(w).force.x, 0.0);  // pushed downslope by the sphere it touches
 }
 
 TEST(Checkpoint, FileRoundTripKeepsLabelAndThreadsOfTheReceiver) {

@@ -85,6 +85,10 @@ class Simulation {
                          const Vec3& vel = {}, const Vec3& omega = {});
     int add_plane(const Vec3& point, const Vec3& normal, int material, const std::string& tag);
     int add_box(const Vec3& lo, const Vec3& hi, int material, const std::string& tag);
+    // A wall added to a running simulation out of every particle's reach (farther than its
+    // radius plus the skin from where each was at the last wall-slot refresh) leaves the run
+    // bitwise as if the wall had been there from the start; within reach, the wall slots are
+    // refreshed before the next force evaluation.
     void remove_wall(int wall);
     // The wall (plane or box) translates rigidly at v from the next step on (v = 0 stops it):
     // its point, corners and torque reference move by v Δt per step, its contacts see v as the
@@ -187,6 +191,7 @@ class Simulation {
     int thread_count() const;  // the most a step of this scene may use
     int threads_now_ = 1;      // what this step uses (the guard's choice)
     int add_wall(Wall w, int material, const std::string& tag);
+    bool within_reach_at_last_refresh(const Wall& w) const;
 
     MaterialTable mats_;
     SimulationConfig cfg_;
