@@ -21,6 +21,12 @@ void IntervalMeans::add(double t0, double t1, const double* values) {
     }
 }
 
+void IntervalMeans::advance_to(double t1) {
+    const size_t k1 = static_cast<size_t>(std::floor(t1 / w_));
+    for (auto& v : impulse_)
+        if (v.size() <= k1) v.resize(k1 + 1, 0.0);
+}
+
 size_t IntervalMeans::completed(double t) const {
     // A bin ends at (k + 1) w; allow for the rounding of t accumulated step by step.
     const double n = std::floor(t / w_ + 1e-9);

@@ -17,6 +17,8 @@ class IntervalMeans {
     double width() const { return w_; }
     // values[k] of channel k held over (t0, t1], t0 < t1.
     void add(double t0, double t1, const double* values);
+    // Every channel zero up to t1: the state add() of zeros from 0 to t1 leaves, bit for bit.
+    void advance_to(double t1);
     // The completed bins (those ending at or before t): means per channel, and bin end times.
     std::vector<double> means(size_t channel, double t) const;
     std::vector<double> ends(double t) const;

@@ -147,6 +147,23 @@ void Probes::after_step() {
     fine_.add(t0, t1, fine_loads_.data());
 }
 
+void Probes::adopt(const Approach& a) {
+    s_ = a.series;
+    const size_t n = s_["t"].size();
+    if (c_.baffles()) {
+        for (int r = 0; r < 2; ++r) {
+            const std::string R = "force/R" + std::to_string(r + 1);
+            for (const char* k : {"_total", "_static", "_dynamic"}) s_[R + k].assign(n, 0.0);
+            for (const auto& sfx : species_suffix_) s_[R + sfx].assign(n, 0.0);
+            s_["runup/R" + std::to_string(r + 1)].assign(n, 0.0);
+        }
+        mean_.advance_to(a.t_branch);
+        fine_.advance_to(a.t_branch);
+    }
+    ek_max_ = a.ek_max;
+    max_closure_ = a.max_closure;
+}
+
 std::array<double, 4> Probes::watched() const {
     if (!c_.baffles()) return {};
     const double t = sim_.time();

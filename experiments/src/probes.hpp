@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "approach.hpp"
 #include "catalog.hpp"
 #include "fidelity.hpp"
 #include "interval_means.hpp"
@@ -24,6 +25,10 @@ class Probes {
     void after_step();
     // The interval-mean series (mean/, fine/) of the bins completed by the end of the run.
     void finish();
+    // A baffle run branched from its free twin's approach (approach.hpp): the twin's series up
+    // to the save, the rows' samples until then (zero: nothing had reached them) and the
+    // interval means' zero bins, exactly as this run's own probes would have recorded them.
+    void adopt(const Approach& a);
     // The fine base interval of the stored row totals (s).
     static constexpr double kFineInterval = 1e-4;
     metrics::Series& series() { return s_; }

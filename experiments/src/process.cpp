@@ -46,6 +46,7 @@ std::vector<std::string> run_command_line(const std::string& case_name, const Ru
                                      o.cache_dir};
     if (o.force_dt) args.push_back("--force-dt");
     if (!o.early_stop) args.push_back("--no-early-stop");
+    if (!o.share_approach) args.push_back("--no-shared-approach");
     for (const auto& [flag, v] : {std::pair<const char*, double>{"--dt", o.dt},
                                   {"--young-modulus", o.young},
                                   {"--max-time", o.max_time},

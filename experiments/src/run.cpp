@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <limits>
 #include <numeric>
 
+#include "approach.hpp"
 #include "bb/engine/simulation.hpp"
 #include "end_criterion.hpp"
 #include "flume.hpp"
@@ -135,13 +137,15 @@ class Progress {
   public:
     Progress(bool on, std::chrono::steady_clock::time_point wall0, double packing_time)
         : on_(on), tty_(isatty(fileno(stdout))), wall0_(wall0), packing_(packing_time) {}
+    // Particle-steps this process did not compute (a shared approach's).
+    void set_steps_before(double s) { steps_before_ = s; }
     bool tty() const { return tty_; }
     void tick(const engine::Simulation& sim, double horizon) {
         const auto now = std::chrono::steady_clock::now();
         if (!on_ || std::chrono::duration<double>(now - last_).count() <= (tty_ ? 0.5 : 10)) return;
         last_ = now;
         const double wall = seconds_since(wall0_) - packing_;
-        const double rate = sim.stats().particle_steps / std::max(wall, 1e-9);
+        const double rate = (sim.stats().particle_steps - steps_before_) / std::max(wall, 1e-9);
         const double frac = sim.time() / horizon;
         const double eta = wall * (1 - frac) / std::max(frac, 1e-9);
         std::printf("%s  t = %.3f s  particles %zu  %.2e particle-steps/s  ETA <= %s%s",
@@ -153,8 +157,56 @@ class Progress {
   private:
     bool on_, tty_;
     std::chrono::steady_clock::time_point wall0_, last_ = std::chrono::steady_clock::now();
-    double packing_;
+    double packing_, steps_before_ = 0;
 };
+
+// The shared approach of this run (approach.hpp): a free run saves it for its baffle twin, a
+// baffle run starts from it.
+struct Sharing {
+    const Approach* from = nullptr;              // baffle run: the approach it continues
+    std::string save_path, key;                  // free run: where to save it ("" = do not)
+    std::vector<std::array<double, 3>> samples;  // free run: what the end criterion saw so far
+    std::chrono::steady_clock::time_point wall0;
+    double packing_time = 0;
+};
+
+// The largest x + r of any particle (the front, saltating particles included).
+double front_reach(const engine::Simulation& sim) {
+    const auto& P = sim.particles();
+    double x = -std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < P.size(); ++i) x = std::max(x, P.pos[i].x + P.radius[i]);
+    return x;
+}
+
+// Free run, after a sample: book what the end criterion saw; once the front is within
+// kBranchMargin of R1's face, save the approach (once).
+void maybe_save_approach(Sharing& sh, const FlumeScene& scene, Probes& probes,
+                         const EndCriterion::Sample& s) {
+    if (sh.save_path.empty()) return;
+    sh.samples.push_back({s.t, s.ek, s.ed});
+    const engine::Simulation& sim = *scene.sim;
+    if (front_reach(sim) < flume::kR1X - kBranchMargin) return;
+    Approach a;
+    a.key = sh.key;
+    a.revision = git_revision();
+    a.t_branch = sim.time();
+    a.engine_state = sim.save_state();
+    a.series = probes.series();
+    a.samples = std::move(sh.samples);
+    a.ek_max = probes.ek_max();
+    a.max_closure = probes.max_closure();
+    const auto& st = sim.stats();
+    a.wall_time = seconds_since(sh.wall0) - sh.packing_time;
+    a.particle_steps = st.particle_steps;
+    a.time_force = st.time_force;
+    a.time_neighbour = st.time_neighbor;
+    a.time_integrate = st.time_integrate;
+    a.rebuilds = static_cast<double>(st.rebuilds);
+    write_approach(sh.save_path, a);
+    std::printf("  saved the shared approach at t = %.3f s for the baffle twin: %s\n", a.t_branch,
+                sh.save_path.c_str());
+    sh.save_path.clear();
+}
 
 // What the end criterion sees at a sample.
 EndCriterion::Sample end_sample(const FlumeScene& scene, const Probes& probes) {
@@ -170,12 +222,20 @@ EndCriterion::Sample end_sample(const FlumeScene& scene, const Probes& probes) {
 // The time loop: a sample every `every` steps until the horizon, an empty domain or the stated
 // end criterion (end_criterion.hpp). Returns why it stopped.
 std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fidelity& f,
-                      const RunOptions& opt, long long every, Progress& progress, RunRecord& rec) {
+                      const RunOptions& opt, long long every, Progress& progress, RunRecord& rec,
+                      Sharing& share) {
     engine::Simulation& sim = *scene.sim;
     const double dt = sim.dt();
     EndCriterion end(c.baffles(), scene.ledger, scene.e0);
-    probes.sample();
-    end.observe(end_sample(scene, probes));
+    if (share.from) {
+        // The samples up to the save, as this run would have seen them (rows not yet reached).
+        for (const auto& s : share.from->samples) end.observe({s[0], s[1], s[2], {}});
+    } else {
+        probes.sample();
+        const auto s0 = end_sample(scene, probes);
+        end.observe(s0);
+        maybe_save_approach(share, scene, probes, s0);
+    }
     const long long snap_every =
         opt.snapshot_interval > 0 ? std::max(1LL, std::llround(opt.snapshot_interval / dt)) : 0;
     if (snap_every) take_snapshot(sim, rec);
@@ -192,7 +252,9 @@ std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fi
         probes.sample();
         if (snap_every && steps_done % snap_every < every) take_snapshot(sim, rec);
         if (sim.particles().size() == 0) return "domain empty";
-        const auto why = end.observe(end_sample(scene, probes));
+        const auto es = end_sample(scene, probes);
+        const auto why = end.observe(es);
+        maybe_save_approach(share, scene, probes, es);
         if (f.early_stop && why) return *why;
         progress.tick(sim, f.max_time);
     }
@@ -202,10 +264,24 @@ std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fi
 // The run's attributes (RESULTS_FORMAT.md, "Root attributes").
 void record_run(const FlumeScene& scene, const Probes& probes, const Packing& pk, const Fidelity& f,
                 const RunOptions& opt, long long every, double wall, double packing_time,
-                RunRecord& rec) {
+                const Approach* from, RunRecord& rec) {
     const engine::Simulation& sim = *scene.sim;
-    const auto& st = sim.stats();
+    // A branched run's counters continue the approach's: the run's own are the difference.
+    engine::RunStats st = sim.stats();
     auto& a = rec.attrs_num;
+    if (from) {
+        st.particle_steps -= from->particle_steps;
+        st.time_force -= from->time_force;
+        st.time_neighbor -= from->time_neighbour;
+        st.time_integrate -= from->time_integrate;
+        st.rebuilds -= static_cast<long long>(from->rebuilds);
+        a["approach_time"] = from->t_branch;
+        a["approach_wall_time"] = from->wall_time;
+        a["approach_particle_steps"] = from->particle_steps;
+        rec.attrs_str["approach"] = "branched from the free twin's approach saved at t = " +
+                                    fmt::format("{:.4f}", from->t_branch) + " s by " +
+                                    from->revision;
+    }
     a["E_0"] = scene.e0;
     a["dt"] = sim.dt();
     a["dt_over_rayleigh"] = scene.dt_over_rayleigh;
@@ -234,6 +310,47 @@ void record_run(const FlumeScene& scene, const Probes& probes, const Packing& pk
     a["packing_solid_fraction"] = volume / (flume::kGateX * scene.width * pk.height);
     a["m1_length"] = probes.m1_length();
 }
+// Whether the end criterion, fed the approach's samples, would have stopped the run before the
+// save (possible in principle: the run then starts from the release).
+bool stops_before_save(const Approach& a, const Case& c, const FlumeScene& scene,
+                       const Fidelity& f) {
+    if (!f.early_stop) return false;
+    EndCriterion end(c.baffles(), scene.ledger, scene.e0);
+    for (const auto& s : a.samples)
+        if (end.observe({s[0], s[1], s[2], {}})) return true;
+    return false;
+}
+
+// Which side of the shared approach this run is on: a baffle run returns its twin's saved
+// approach when one of these parameters is there; a free run whose baffle twin has no current
+// result is told where to save one.
+std::optional<Approach> find_approach(const Case& c, const Fidelity& f, const RunOptions& opt,
+                                      Sharing& share) {
+    if (!opt.share_approach) return std::nullopt;
+    if (const auto why = why_not_shared(f, opt.snapshot_interval)) {
+        if (opt.verbose) std::printf("  no shared approach: %s\n", why->c_str());
+        return std::nullopt;
+    }
+    const std::string path = approach_path(opt.out_dir, c);
+    if (!c.baffles()) {
+        const Case& twin = find_case(c.twin());
+        if (!result_is_current(result_path(opt.out_dir, twin.name), twin, f)) {
+            share.save_path = path;
+            share.key = pair_key(c, f);
+        }
+        return std::nullopt;
+    }
+    std::string why;
+    std::optional<Approach> a = read_approach(path, pair_key(c, f), why);
+    if (opt.verbose) {
+        if (a)
+            std::printf("  starting from the shared approach %s (t = %.3f s, saved by %s)\n",
+                        path.c_str(), a->t_branch, a->revision.c_str());
+        else if (!why.empty())
+            std::printf("  not using the shared approach %s: %s\n", path.c_str(), why.c_str());
+    }
+    return a;
+}
 }  // namespace
 
 std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out) {
@@ -248,8 +365,22 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     // run's own cost is wall_time - packing_time.
     const double packing_time = seconds_since(wall0);
 
+    Sharing share;
+    share.wall0 = wall0;
+    share.packing_time = packing_time;
+    std::optional<Approach> from = find_approach(c, f, opt, share);
     FlumeScene scene = build_scene(c, f, pk, opt.threads);
+    if (from && stops_before_save(*from, c, scene, f)) {
+        if (opt.verbose) std::printf("  (its samples stop the run before the save: not used)\n");
+        from.reset();
+    }
+    if (from && !branch_scene(scene, c, f, from->engine_state))
+        throw UserError(c.name + ": the shared approach " + approach_path(opt.out_dir, c) +
+                        " does not branch cleanly (the rows are within reach at its save); "
+                        "delete it, or run with --no-shared-approach");
     Probes probes(c, f, scene);
+    if (from) probes.adopt(*from);
+    share.from = from ? &*from : nullptr;
     const long long every = std::max(1LL, std::llround(f.sample_interval / scene.sim->dt()));
     if (opt.verbose)
         std::printf("%s: %zu spheres, fidelity %s (%s), dt %.3g s, dt/T_R %.3f, width %.1f m\n",
@@ -257,8 +388,9 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
                     scene.sim->dt(), scene.dt_over_rayleigh, scene.width);
     std::fflush(stdout);  // a log being followed (tail -f, a sweep's job log) shows the start now
     Progress progress(opt.verbose, wall0, packing_time);
+    if (from) progress.set_steps_before(from->particle_steps);
     RunRecord rec;
-    const std::string end_reason = time_loop(c, scene, probes, f, opt, every, progress, rec);
+    const std::string end_reason = time_loop(c, scene, probes, f, opt, every, progress, rec, share);
     const double wall = seconds_since(wall0);
     if (opt.verbose)
         std::printf("%s%s: %s at t = %.3f s after %s\n", progress.tty() ? "\n" : "", c.name.c_str(),
@@ -266,11 +398,13 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
 
     probes.finish();
     rec.series = std::move(probes.series());
-    record_run(scene, probes, pk, f, opt, every, wall, packing_time, rec);
+    record_run(scene, probes, pk, f, opt, every, wall, packing_time, share.from, rec);
     rec.attrs_str["end_reason"] = end_reason;
     summarise(c, f, rec);
     const std::string path = result_path(opt.out_dir, c.name);
     write_results(path, c, f, rec);
+    // The approach served its one purpose; the free twin saves another when it runs again.
+    if (share.from) std::filesystem::remove(approach_path(opt.out_dir, c));
     if (record_out) *record_out = rec;
     return path;
 }

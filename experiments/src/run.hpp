@@ -30,6 +30,9 @@ struct RunOptions {
     int seed = 0;                // packing seed
     // Scene choices, `name=value` (choices.hpp; --choice).
     std::vector<std::string> choices;
+    // A free run saves its approach for its baffle twin, a baffle run starts from its twin's
+    // saved approach when there is one (approach.hpp); off: both run from the release.
+    bool share_approach = true;
 };
 
 // Everything a run measured, before it is written.

@@ -31,6 +31,20 @@ engine::SimulationConfig scene_config(const Case& c, const Fidelity& f, int thre
     cfg.energy_check_interval = f.sample_interval;
     return cfg;
 }
+
+// The two rows of baffles (R1, R2) as boxes, R2 staggered or aligned (choice r2_layout).
+std::array<std::vector<int>, 2> add_rows(engine::Simulation& sim, const Fidelity& f, int mb) {
+    std::array<std::vector<int>, 2> rows;
+    for (int row = 0; row < 2; ++row) {
+        const double x0 = row == 0 ? flume::kR1X : flume::kR2X;
+        for (double yc : baffle_centres(row + 1, f.periods, f.choices.r2_layout == "aligned"))
+            rows[row].push_back(sim.add_box(
+                {x0, yc - 0.5 * flume::kBaffleSize, 0},
+                {x0 + flume::kBaffleSize, yc + 0.5 * flume::kBaffleSize, flume::kBaffleHeight}, mb,
+                "baffle"));
+    }
+    return rows;
+}
 }  // namespace
 
 FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int threads) {
@@ -45,16 +59,8 @@ FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int 
     engine::Simulation& sim = *s.sim;
     sim.add_box({-0.05, -1, -0.05}, {flume::kEndX, 1, 0}, mf, "flume");  // base, ends at the outlet
     sim.add_plane({0, 0, 0}, {1, 0, 0}, mf, "flume");                    // back wall
-    if (c.baffles()) {
-        for (int row = 0; row < 2; ++row) {
-            const double x0 = row == 0 ? flume::kR1X : flume::kR2X;
-            for (double yc : baffle_centres(row + 1, f.periods, f.choices.r2_layout == "aligned"))
-                s.rows[row].push_back(sim.add_box(
-                    {x0, yc - 0.5 * flume::kBaffleSize, 0},
-                    {x0 + flume::kBaffleSize, yc + 0.5 * flume::kBaffleSize, flume::kBaffleHeight},
-                    mb, "baffle"));
-        }
-    }
+    s.baffle_material = mb;
+    if (c.baffles()) s.rows = add_rows(sim, f, mb);
     if (f.choices.gate_speed > 0) {
         // The gate as a box 20 mm thick at the packing's gate face (x = 0.4 m), across every y,
         // taller than the block, lifted vertically.
@@ -71,6 +77,17 @@ FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int 
     s.width_scale = flume::kPaperWidth / s.width;
     s.e0 = sim.potential_energy() + sim.kinetic_energy();
     return s;
+}
+
+bool branch_scene(FlumeScene& s, const Case& c, const Fidelity& f, const std::string& state) {
+    if (!c.baffles()) return false;
+    engine::Simulation& sim = *s.sim;
+    sim.restore_state(state);  // the free twin's walls: the flume's, no rows
+    const bool pending = sim.wall_slots_pending();
+    const auto rows = add_rows(sim, f, s.baffle_material);
+    // Out of reach, the rows leave the state untouched (Simulation::add_box); within reach
+    // their slots would be refreshed now, which the unshared run would not do.
+    return rows == s.rows && (pending || !sim.wall_slots_pending());
 }
 
 bool FlumeScene::release_gate() {

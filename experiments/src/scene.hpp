@@ -27,6 +27,7 @@ struct FlumeScene {
     // lower edge has cleared the block (then it is removed); -1 / 0 when removed at once.
     int gate = -1;
     double gate_clear_time = 0;
+    int baffle_material = -1;
     // Removes the lifted gate once it has cleared the block; true when it did.
     bool release_gate();
 };
@@ -36,5 +37,11 @@ struct FlumeScene {
 // box at the gate's face that rises at that speed from t = 0 and is removed when its lower edge
 // is a largest diameter above the block's top.
 FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int threads);
+
+// The baffle scene `s` (built by build_scene) moved to the shared approach's save: the free
+// twin's engine state restored, then the rows added again, out of every particle's reach, with
+// the same wall indices. False when that is not so (the scene is then unusable: build it again
+// and run from the release).
+bool branch_scene(FlumeScene& s, const Case& c, const Fidelity& f, const std::string& state);
 
 }  // namespace bb::exp

@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 
+#include "approach.hpp"
 #include "flume.hpp"
 #include "io/error.hpp"
 #include "process.hpp"
@@ -35,6 +37,10 @@ double makespan(const std::vector<double>& costs, int jobs) {
 
 std::string str(const char* f, double v) { return fmt::format(fmt::runtime(f), v); }
 }  // namespace
+
+bool shares_approach(const RunOptions& o, const Fidelity& f) {
+    return o.share_approach && !why_not_shared(f, o.snapshot_interval);
+}
 
 double summary_value(const std::string& path, const char* key) {
     const results::Opened r = results::open(path);
@@ -68,11 +74,21 @@ SweepPlan plan_sweep(const SweepOptions& o) {
         }
         p.entries.push_back(e);
     }
-    std::stable_sort(p.entries.begin(), p.entries.end(),
-                     [](const PlannedCase& a, const PlannedCase& b) {
-                         return (a.status == kToRun ? a.estimate.wall_s : -1) >
-                                (b.status == kToRun ? b.estimate.wall_s : -1);
-                     });
+    // Costliest first; with the shared approach a free run starts before its baffle twin (the
+    // twin waits for the approach it saves), so it counts the cost of both.
+    std::map<std::string, double> to_run;
+    for (const auto& e : p.entries)
+        if (e.status == kToRun) to_run[e.c->name] = e.estimate.wall_s;
+    const bool share = shares_approach(ro, f);
+    auto chain = [&](const PlannedCase& e) {
+        if (e.status != kToRun) return -1.0;
+        const auto twin = to_run.find(e.c->twin());
+        return e.estimate.wall_s +
+               (share && !e.c->baffles() && twin != to_run.end() ? twin->second : 0);
+    };
+    std::stable_sort(
+        p.entries.begin(), p.entries.end(),
+        [&](const PlannedCase& a, const PlannedCase& b) { return chain(a) > chain(b); });
     std::vector<double> costs;
     for (const auto& e : p.entries)
         if (e.status == kToRun) {
@@ -140,10 +156,24 @@ void run_here(SweepPlan& p, const SweepOptions& o, const Fidelity& f) {
         for (PlannedCase* e : todo) settled_packing(*e->c, f, o.run.cache_dir, 0, false);
     std::map<pid_t, PlannedCase*> running;
     std::map<PlannedCase*, std::chrono::steady_clock::time_point> started;
-    size_t next = 0;
-    while (next < todo.size() || !running.empty()) {
-        while (next < todo.size() && static_cast<int>(running.size()) < p.jobs) {
-            PlannedCase* e = todo[next++];
+    // A baffle case whose free twin is still to run or running waits for it: the twin saves the
+    // shared approach the baffle run starts from (approach.hpp).
+    std::set<std::string> free_pending;
+    if (shares_approach(o.run, f))
+        for (PlannedCase* e : todo)
+            if (!e->c->baffles()) free_pending.insert(e->c->name);
+    auto next_ready = [&]() -> PlannedCase* {
+        for (PlannedCase* e : todo)
+            if (!started.count(e) && !(e->c->baffles() && free_pending.count(e->c->twin())))
+                return e;
+        return nullptr;
+    };
+    size_t launched = 0;
+    while (launched < todo.size() || !running.empty()) {
+        while (static_cast<int>(running.size()) < p.jobs) {
+            PlannedCase* e = next_ready();
+            if (!e) break;
+            ++launched;
             const std::string log =
                 (std::filesystem::path(o.run.out_dir) / (e->c->name + ".log")).string();
             running[spawn_logged(child_command(*e, o, p.threads), log, e->c->name)] = e;
@@ -156,6 +186,7 @@ void run_here(SweepPlan& p, const SweepOptions& o, const Fidelity& f) {
         if (pid < 0) break;
         PlannedCase* e = running.at(pid);
         running.erase(pid);
+        free_pending.erase(e->c->name);
         e->wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - started[e]).count();
         const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;

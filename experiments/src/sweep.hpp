@@ -45,6 +45,9 @@ double summary_value(const std::string& path, const char* key);
 
 // Checks and estimates; throws bb::UserError naming the first case whose settings cannot run.
 SweepPlan plan_sweep(const SweepOptions& o);
+// Whether free and baffle twins share their approach in this sweep (approach.hpp): then a free
+// case runs before its baffle twin, which waits for it.
+bool shares_approach(const RunOptions& o, const Fidelity& f);
 std::string plan_text(const SweepPlan& p, const Fidelity& f);
 // Runs the plan (or submits it with --slurm); throws when a case failed or was running elsewhere.
 void run_sweep(const SweepOptions& o);

@@ -77,6 +77,10 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
     cmd->add_flag("--force-dt", o.force_dt, "run even if dt exceeds the Rayleigh limit");
     cmd->add_option("--max-time", o.max_time, "override the profile's simulated horizon (s)")
         ->check(finite_positive());
+    cmd->add_flag("!--no-shared-approach", o.share_approach,
+                  "run a baffle case from the release even if its free twin saved the shared "
+                  "approach, and save none from a free case (the results are the same bit for "
+                  "bit; sharing saves the approach's compute)");
     cmd->add_flag("!--no-early-stop", o.early_stop,
                   "run to the horizon instead of stopping once the flow has left or stopped");
     cmd->add_option("--periods", o.periods,

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
 
 #include "catalog.hpp"
 #include "estimate.hpp"
@@ -269,15 +270,25 @@ TEST(Sweep, ChecksEveryCaseFirstAndDryRunStartsNothing) {
     EXPECT_TRUE(has(printed, "rate for")) << printed;
     EXPECT_TRUE(has(printed, " 1. ")) << printed;
     EXPECT_TRUE(has(printed, " 4. ")) << printed;
-    // Costliest first: the first listed case has the largest particle-step count.
+    // Costliest first, a free case counting its baffle twin's cost too (it saves the shared
+    // approach the twin waits for), so a free case always comes before its twin.
     SweepOptions so;
     so.run.fidelity = "smoke";
     so.run.out_dir = out.string();
     so.set = {"quick"};
     const SweepPlan p = plan_sweep(so);
     ASSERT_EQ(p.entries.size(), 4u);
+    std::map<std::string, size_t> at;
+    for (size_t k = 0; k < p.entries.size(); ++k) at[p.entries[k].c->name] = k;
+    auto chain = [&](const PlannedCase& e) {
+        const auto t = at.find(e.c->twin());
+        return e.estimate.wall_s +
+               (!e.c->baffles() && t != at.end() ? p.entries[t->second].estimate.wall_s : 0);
+    };
     for (size_t k = 1; k < p.entries.size(); ++k)
-        EXPECT_GE(p.entries[k - 1].estimate.wall_s, p.entries[k].estimate.wall_s);
+        EXPECT_GE(chain(p.entries[k - 1]), chain(p.entries[k]));
+    for (const auto& e : p.entries)
+        if (e.c->baffles() && at.count(e.c->twin())) EXPECT_LT(at[e.c->twin()], at[e.c->name]);
     fs::remove_all(dir);
 }
 

@@ -90,6 +90,8 @@ class Simulation {
     // bitwise as if the wall had been there from the start; within reach, the wall slots are
     // refreshed before the next force evaluation.
     void remove_wall(int wall);
+    // The pair list or the wall slots will be rebuilt before the next force evaluation.
+    bool wall_slots_pending() const { return need_rebuild_ || need_wall_slots_; }
     // The wall (plane or box) translates rigidly at v from the next step on (v = 0 stops it):
     // its point, corners and torque reference move by v Δt per step, its contacts see v as the
     // partner's velocity, and the ledger books the work it does (EnergyLedger::wall_work). The

@@ -1,0 +1,112 @@
+// The shared approach (experiments/src/approach.hpp): a baffle run that starts from its free
+// twin's saved approach must give the result of a run from the release bit for bit — every
+// series, every summary metric, the end reason — and say that it was branched. A stale or
+// broken approach must never be used.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "approach.hpp"
+#include "catalog.hpp"
+#include "results_file.hpp"
+#include "run.hpp"
+#include "scratch.hpp"
+
+namespace fs = std::filesystem;
+using namespace bb;
+using namespace bb::exp;
+using namespace bb::test;
+
+namespace {
+
+RunOptions smoke_options(const fs::path& out, const fs::path& cache) {
+    RunOptions o;
+    o.fidelity = "smoke";
+    o.threads = 1;
+    o.verbose = false;
+    o.out_dir = out.string();
+    o.cache_dir = cache.string();
+    // The smoke front passes R1 - 0.25 m at ~0.78 s and hits R1 at ~0.85 s: run past the
+    // impact, not to the profile's 1.2 s.
+    o.max_time = 0.95;
+    return o;
+}
+
+// Same bits (NaN included) in two series.
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST(SharedApproach, TheBaffleResultIsBitwiseTheUnsharedOne) {
+    const fs::path dir = scratch_dir("shared_approach");
+    const fs::path cache = dir / "cache";
+    const Case& baffle = find_case("mono-d10-a35-baffle");
+    const Case& free_twin = find_case("mono-d10-a35-free");
+
+    RunOptions unshared = smoke_options(dir / "unshared", cache);
+    unshared.share_approach = false;
+    run_case(baffle, unshared);
+
+    const RunOptions shared = smoke_options(dir / "shared", cache);
+    run_case(free_twin, shared);
+    const std::string approach = approach_path(shared.out_dir, baffle);
+    ASSERT_TRUE(fs::exists(approach)) << "the free run saved no approach";
+    run_case(baffle, shared);
+    EXPECT_FALSE(fs::exists(approach)) << "a used approach is removed";
+
+    const results::Opened a = results::open(result_path(unshared.out_dir, baffle.name));
+    const results::Opened b = results::open(result_path(shared.out_dir, baffle.name));
+    ASSERT_TRUE(a.ok() && b.ok());
+    const results::Result& ra = a.file->header();
+    const results::Result& rb = b.file->header();
+    ASSERT_EQ(a.file->series_names(), b.file->series_names());
+    for (const std::string& name : a.file->series_names()) {
+        const std::vector<double>* va = a.file->series(name);
+        const std::vector<double>* vb = b.file->series(name);
+        ASSERT_TRUE(va && vb) << name;
+        EXPECT_TRUE(same_bits(*va, *vb)) << name;
+    }
+    ASSERT_EQ(ra.summary.size(), rb.summary.size());
+    for (const auto& [name, v] : ra.summary)
+        EXPECT_TRUE(same_bits({v}, {rb.summary.at(name)}))
+            << name << ": " << v << " vs " << rb.summary.at(name);
+    EXPECT_GT(ra.summary.at("F_R1_peak"), 0.0);  // the rows were hit after the branch
+    EXPECT_EQ(ra.strings.at("end_reason"), rb.strings.at("end_reason"));
+    EXPECT_EQ(ra.numbers.at("max_overlap_ratio"), rb.numbers.at("max_overlap_ratio"));
+    EXPECT_EQ(rb.strings.count("approach"), 1u);
+    EXPECT_EQ(ra.strings.count("approach"), 0u);
+    // The branched run's own work excludes the approach's.
+    EXPECT_GT(rb.numbers.at("approach_time"), 0.5);
+    EXPECT_NEAR(rb.numbers.at("particle_steps") + rb.numbers.at("approach_particle_steps"),
+                ra.numbers.at("particle_steps"), 0.5);
+    fs::remove_all(dir);
+}
+
+TEST(SharedApproach, AnApproachOfOtherParametersOrABrokenOneIsNotUsed) {
+    const fs::path dir = scratch_dir("shared_approach_stale");
+    const Case& baffle = find_case("mono-d10-a35-baffle");
+    Approach a;
+    a.key = "pair=mono-d10-a35 probes=0 other";
+    a.engine_state = "not a state";
+    const std::string path = (dir / "mono-d10-a35.approach").string();
+    write_approach(path, a);
+    std::string why;
+    const Fidelity f = fidelity_for(smoke_options(dir, dir / "cache"));
+    EXPECT_FALSE(read_approach(path, pair_key(baffle, f), why));
+    EXPECT_EQ(why, "made with other parameters");
+    // Truncated: never half-read.
+    a.key = pair_key(baffle, f);
+    write_approach(path, a);
+    ASSERT_TRUE(read_approach(path, a.key, why)) << why;
+    fs::resize_file(path, fs::file_size(path) - 3);
+    EXPECT_FALSE(read_approach(path, a.key, why));
+    EXPECT_NE(why.find("unreadable"), std::string::npos) << why;
+    // No file: no reason either.
+    EXPECT_FALSE(read_approach((dir / "none.approach").string(), a.key, why));
+    EXPECT_EQ(why, "");
+    fs::remove_all(dir);
+}
