@@ -54,6 +54,12 @@ void read_results(const std::string& dir, std::vector<Measurements::Run>& out) {
         r.source = p.string();
         r.profile = f.header().fidelity;
         r.particle_steps = f.attr("particle_steps");
+        // T is the whole run's, the shared approach included, so it does not depend on sharing.
+        const double approach = f.attr("approach_particle_steps");
+        if (std::isfinite(approach)) {
+            r.particle_steps += approach;
+            r.approach_time = f.attr("approach_time");
+        }
         r.dt = f.attr("dt");
         r.particles = f.attr("particles_initial");
         r.rate = f.attr("particle_steps_per_s");
@@ -206,6 +212,26 @@ Estimate estimate_run(const Case& c, const Fidelity& f, const RunOptions& o,
     return e;
 }
 
+double Measurements::approach_time(std::string& source) const {
+    std::vector<double> t;
+    for (const Run& r : runs_)
+        if (r.approach_time > 0) t.push_back(r.approach_time);
+    if (t.empty()) {
+        source = "the earliest of the quick study's pairs (45 deg), before any was shared here";
+        return kApproachTimeAssumed;
+    }
+    std::sort(t.begin(), t.end());
+    source = "the median of " + std::to_string(t.size()) + " shared approaches here";
+    return t[t.size() / 2];
+}
+
+void credit_shared_approach(Estimate& e, double t_approach, const std::string& source) {
+    e.approach_particle_steps = static_cast<double>(e.particles) * t_approach / e.dt;
+    e.particle_steps = std::max(0.0, e.particle_steps - e.approach_particle_steps);
+    e.approach_source = source;
+    e.wall_s = (e.particle_steps + e.packing_particle_steps) / e.rate.per_s;
+}
+
 std::string human_time(double s) {
     char b[48];
     if (!std::isfinite(s)) return "forever";
@@ -227,6 +253,9 @@ std::string describe(const Estimate& e) {
                       " steps of " + fmt_g(e.dt) + " s to the " + fmt_g(e.horizon) +
                       " s horizon; expected run " + fmt_g(e.run_time) + " s particle-weighted (" +
                       e.run_time_source + "): " + fmt_g(e.particle_steps) + " particle-steps";
+    if (e.approach_particle_steps > 0)
+        out += " (" + fmt_g(e.approach_particle_steps) + " fewer: the shared approach, " +
+               e.approach_source + ")";
     if (e.packing_particle_steps > 0)
         out += " + at most " + fmt_g(e.packing_particle_steps) + " to settle the packing";
     return out + "; ~" + human_time(e.wall_s) + " at " + e.rate.source;

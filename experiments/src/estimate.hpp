@@ -36,7 +36,9 @@ struct Estimate {
     double dt = 0, horizon = 0, steps = 0;  // steps to the horizon
     double run_time = 0;                    // expected particle-weighted run time T (s)
     std::string run_time_source;
-    double particle_steps = 0;          // N T / Δt
+    double particle_steps = 0;           // N T / Δt, less the shared approach's
+    double approach_particle_steps = 0;  // a baffle run's shared approach (its twin computes it)
+    std::string approach_source;
     double packing_particle_steps = 0;  // settling, when the packing is not cached (upper bound)
     Rate rate;
     double wall_s = 0;
@@ -65,7 +67,11 @@ class Measurements {
         double particle_steps = 0, dt = 0, particles = 0, rate = 0, threads = 1;
         double young = 0, skin = 0;  // Pa; smallest-particle diameters (0: unknown)
         int periods = 0;
+        double approach_time = 0;  // a branched baffle run's (s); particle_steps include it
     };
+    // The time at which a free run saves the shared approach (s): the median of the branched
+    // runs here, else kApproachTimeAssumed.
+    double approach_time(std::string& source) const;
     void add(const Run& r) { runs_.push_back(r); }  // for tests
 
   private:
@@ -73,6 +79,12 @@ class Measurements {
 };
 
 Estimate estimate_run(const Case& c, const Fidelity& f, const RunOptions& o, const Measurements& m);
+// A baffle run that will start from its twin's shared approach (approach.hpp): N t_a / Δt fewer
+// particle-steps.
+void credit_shared_approach(Estimate& e, double t_approach, const std::string& source);
+// The approach time of the quick study's 45 deg pairs (0.60 s; 0.64 at 35 deg, 0.73 at 25 deg):
+// the earliest, so the saving is not overstated.
+inline constexpr double kApproachTimeAssumed = 0.60;
 // One line: spheres, steps, expected particle-steps, wall time, and the sources.
 std::string describe(const Estimate& e);
 // "42 s", "3.1 min", "2.4 h", "12 days", "3.2e+05 years".

@@ -80,6 +80,15 @@ SweepPlan plan_sweep(const SweepOptions& o) {
     for (const auto& e : p.entries)
         if (e.status == kToRun) to_run[e.c->name] = e.estimate.wall_s;
     const bool share = shares_approach(ro, f);
+    if (share) {
+        std::string source;
+        const double ta = m.approach_time(source);
+        for (auto& e : p.entries)
+            if (e.status == kToRun && e.c->baffles() && to_run.count(e.c->twin()))
+                credit_shared_approach(e.estimate, ta, source);
+        for (const auto& e : p.entries)
+            if (e.status == kToRun) to_run[e.c->name] = e.estimate.wall_s;
+    }
     auto chain = [&](const PlannedCase& e) {
         if (e.status != kToRun) return -1.0;
         const auto twin = to_run.find(e.c->twin());
@@ -129,6 +138,19 @@ std::string plan_text(const SweepPlan& p, const Fidelity& f) {
            " in all\n";
     for (const auto& [source, n] : rates)
         out += "  rate for " + std::to_string(n) + " case(s): " + source + "\n";
+    size_t n_shared = 0;
+    double saved = 0;
+    std::string approach_source;
+    for (const auto& e : p.entries)
+        if (e.status == kToRun && e.estimate.approach_particle_steps > 0) {
+            ++n_shared;
+            saved += e.estimate.approach_particle_steps;
+            approach_source = e.estimate.approach_source;
+        }
+    if (n_shared)
+        out += "  shared approach: " + std::to_string(n_shared) +
+               " baffle case(s) start from their free twin's, " + str("{:.3g}", saved) +
+               " particle-steps fewer (approach time from " + approach_source + ")\n";
     if (n_run)
         out +=
             "  in this order (T: expected particle-weighted run time of the horizon; "

@@ -270,6 +270,8 @@ TEST(Sweep, ChecksEveryCaseFirstAndDryRunStartsNothing) {
     EXPECT_TRUE(has(printed, "rate for")) << printed;
     EXPECT_TRUE(has(printed, " 1. ")) << printed;
     EXPECT_TRUE(has(printed, " 4. ")) << printed;
+    EXPECT_TRUE(has(printed, "shared approach: 2 baffle case(s) start from their free twin's"))
+        << printed;
     // Costliest first, a free case counting its baffle twin's cost too (it saves the shared
     // approach the twin waits for), so a free case always comes before its twin.
     SweepOptions so;
@@ -287,8 +289,14 @@ TEST(Sweep, ChecksEveryCaseFirstAndDryRunStartsNothing) {
     };
     for (size_t k = 1; k < p.entries.size(); ++k)
         EXPECT_GE(chain(p.entries[k - 1]), chain(p.entries[k]));
-    for (const auto& e : p.entries)
-        if (e.c->baffles() && at.count(e.c->twin())) EXPECT_LT(at[e.c->twin()], at[e.c->name]);
+    for (const auto& e : p.entries) {
+        if (!e.c->baffles() || !at.count(e.c->twin())) continue;
+        EXPECT_LT(at[e.c->twin()], at[e.c->name]);
+        // It starts from the approach its twin saves: N t_a / dt particle-steps fewer.
+        EXPECT_NEAR(
+            e.estimate.approach_particle_steps,
+            static_cast<double>(e.estimate.particles) * kApproachTimeAssumed / e.estimate.dt, 1.0);
+    }
     fs::remove_all(dir);
 }
 
