@@ -61,7 +61,14 @@ Ladders parse_ladders(const json::Value& doc, const std::string& source) {
             continue;
         }
         const std::string name = v.at("name").string(source + ": case name");
+        json::check_keys(v, {"name", "rungs", "max_time", "note"}, source + ": case " + name);
         L.cases.push_back(name);
+        if (v.has("max_time")) {
+            const json::Value& t = v.at("max_time");
+            if (!t.is_number() || !(t.number() > 0))
+                throw UserError(source + ": case " + name + ": max_time must be a positive number");
+            L.case_max_time[name] = t.number();
+        }
         if (v.has("rungs")) L.case_rungs[name] = strings(v.at("rungs"), source + ": " + name);
     }
     L.reference = strings(doc.at("reference"), source + ": reference");
@@ -149,8 +156,9 @@ Ladders load_ladders() {
 }
 
 RunOptions rung_options(const Rung& r, const Case& c, const std::string& out_root,
-                        const std::string& cache_dir, int threads) {
+                        const std::string& cache_dir, int threads, double max_time) {
     RunOptions o;
+    o.max_time = max_time;
     o.fidelity = r.profile;
     o.threads = threads;
     o.cache_dir = cache_dir;
@@ -188,9 +196,10 @@ struct Got {
 Got read_rung(const Ladders& L, const Rung& r, const Case& c, const std::string& out_root,
               const std::string& cache_dir) {
     Got g;
-    const RunOptions o = rung_options(r, c, out_root, cache_dir, 1);
+    const RunOptions o = rung_options(r, c, out_root, cache_dir, 1, L.max_time_for(c.name));
     const Fidelity f = fidelity_for(o);
     g.settings = json::Object{{"young_modulus", f.particle_young()},
+                              {"max_time", f.max_time},
                               {"young_floor", f.young_floor},
                               {"dt", f.time_step()},
                               {"periods", f.periods},

@@ -21,6 +21,13 @@ struct Rung {
 struct Ladders {
     std::vector<std::string> cases;
     std::map<std::string, std::vector<std::string>> case_rungs;  // a case's subset (absent: all)
+    // A case's horizon for every one of its rungs (s; absent: the profile's), e.g. to measure
+    // the force peaks of an expensive case without its drainage.
+    std::map<std::string, double> case_max_time;
+    double max_time_for(const std::string& case_name) const {
+        const auto it = case_max_time.find(case_name);
+        return it == case_max_time.end() ? 0.0 : it->second;
+    }
     std::vector<std::string> reference;  // rung names, the first one done is the reference
     std::vector<std::string> metrics;
     // Headline metrics by variant ("baffle", "free"; "" for every case): a baffle run's M1 depth
@@ -37,9 +44,10 @@ Ladders parse_ladders(const json::Value& doc, const std::string& source);
 Ladders load_ladders();  // experiments/tradeoff/ladders.json
 
 // The run options of a rung on a case. dt_over_rayleigh becomes an explicit dt from the Rayleigh
-// time of the smallest particle at the rung's stiffness.
+// time of the smallest particle at the rung's stiffness; max_time > 0 is the case's horizon
+// (Ladders::max_time_for).
 RunOptions rung_options(const Rung& r, const Case& c, const std::string& out_root,
-                        const std::string& cache_dir, int threads);
+                        const std::string& cache_dir, int threads, double max_time = 0);
 
 // Reads every rung's result and compares it with the reference and its base (the JSON of
 // RESULTS_FORMAT.md). Rungs without a current result are listed as "not run".

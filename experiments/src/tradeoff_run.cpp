@@ -43,12 +43,14 @@ std::vector<Job> trade_queue(const Ladders& L, const TradeRequest& to,
     std::vector<Job> queue;
     for (const Case* c : cases)
         for (const Rung* r : rungs_of(L, to, c)) {
-            RunOptions o = rung_options(*r, *c, to.out, to.cache, to.threads);
+            RunOptions o =
+                rung_options(*r, *c, to.out, to.cache, to.threads, L.max_time_for(c->name));
             const Fidelity f = fidelity_for(o);
             const std::string path = result_path(o.out_dir, c->name);
             if (result_is_current(path, *c, f)) continue;
             const double n = static_cast<double>(particle_count(*c, f));
-            const double horizon = f.early_stop ? 2.5 : f.max_time;  // typical flow time
+            const double horizon =
+                std::min(f.early_stop ? 2.5 : f.max_time, f.max_time);  // typical
             queue.push_back({c, r, o, n * horizon / f.time_step(), packing_path(*c, f, to.cache)});
         }
     std::stable_sort(queue.begin(), queue.end(),
@@ -60,7 +62,8 @@ void list_rungs(const Ladders& L, const TradeRequest& to, const std::vector<cons
     for (const Case* c : cases) {
         std::printf("\n%s\n", c->name.c_str());
         for (const Rung* r : rungs_of(L, to, c)) {
-            const RunOptions o = rung_options(*r, *c, to.out, to.cache, to.threads);
+            const RunOptions o =
+                rung_options(*r, *c, to.out, to.cache, to.threads, L.max_time_for(c->name));
             const Fidelity f = fidelity_for(o);
             const bool cur = result_is_current(result_path(o.out_dir, c->name), *c, f);
             std::printf("  %-12s %-11s E %8.3g Pa  dt %9.3g s  %d period(s)  %-9s %s\n",

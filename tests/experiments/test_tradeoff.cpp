@@ -65,6 +65,33 @@ TEST(Tradeoff, ShippedLaddersParseAndCoverTheIssuesKnobs) {
     EXPECT_NEAR(fidelity_for(o).time_step(), 1e-6 / std::sqrt(0.01), 1e-18);
 }
 
+// A case entry's max_time is the horizon of every rung of that case, and only of that case.
+TEST(Tradeoff, ACasesMaxTimeIsTheHorizonOfItsRungs) {
+    const Ladders L = load_ladders();
+    const Case& d7 = find_case("mono-d7-a45-baffle");
+    const Case& d10 = find_case("mono-d10-a35-baffle");
+    EXPECT_DOUBLE_EQ(L.max_time_for(d7.name), 1.3);
+    EXPECT_EQ(L.max_time_for(d10.name), 0.0);
+    const Rung& r = L.rung("E50GPa");
+    EXPECT_DOUBLE_EQ(
+        fidelity_for(rung_options(r, d7, "out", "cache", 1, L.max_time_for(d7.name))).max_time,
+        1.3);
+    EXPECT_DOUBLE_EQ(
+        fidelity_for(rung_options(r, d10, "out", "cache", 1, L.max_time_for(d10.name))).max_time,
+        load_fidelity("paper").max_time);
+    const json::Value doc =
+        json::parse(std::string(R"({"cases": [{"name": "mono-d10-a35-baffle", "max_time": -1}],
+        "reference": ["A", "B"], "metrics": ["F_R1_peak", "u_f_max"],
+        "headline_metrics": ["F_R1_peak"], "rungs": [)") +
+                    kTwoRungs + "]}");
+    try {
+        parse_ladders(doc, "t");
+        FAIL() << "a negative max_time was accepted";
+    } catch (const UserError& e) {
+        EXPECT_NE(std::string(e.what()).find("max_time"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Tradeoff, LadderFileErrorsNameTheRung) {
     EXPECT_THROW(parse_ladders(ladder_doc(R"({"name": "A", "ladder": "x", "overrides":
         {"young_modulus": 5e7}}, {"name": "B", "ladder": "x"})"),
