@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "io/error.hpp"
@@ -155,13 +156,69 @@ std::string sbatch(const std::string& exe, const std::vector<std::string>& extra
     return id;
 }
 
+// One job-array script: task i runs line i+1 of `list_file`.
+std::string array_script_text(const SlurmPlan& plan, const std::string& list_file, size_t n_cases,
+                              const std::string& job_name, const std::string& note,
+                              const std::string& fidelity, const std::string& exe,
+                              const std::string& out, const std::string& cache, int threads,
+                              const std::string& common) {
+    const std::string n = std::to_string(n_cases);
+    const std::string t = std::to_string(threads);
+    std::string a;
+    a += "#!/bin/bash\n";
+    a += "# bafflebench: one Slurm array task per case (" + n + " cases, fidelity " + fidelity +
+         "). Generated; task i runs line i+1 of " + fs::path(list_file).filename().string() + ".\n";
+    a += note;
+    a += "#SBATCH --job-name=" + job_name + "\n";
+    a += "#SBATCH --array=0-" + std::to_string(n_cases - 1) + "\n";
+    a += "#SBATCH --ntasks=1\n";
+    a += "#SBATCH --cpus-per-task=" + t + "\n";
+    a += "#SBATCH --output=" + plan.dir + "/%A_%a.log\n";
+    a += common;
+    a += "set -euo pipefail\n";
+    a += "cases_file=" + shell_quote(list_file) + "\n";
+    a += ": \"${SLURM_ARRAY_TASK_ID:?not running as a Slurm array task}\"\n";
+    a += "line=$((SLURM_ARRAY_TASK_ID + 1))\n";
+    a += "case_name=$(sed -n \"${line}p\" \"$cases_file\")\n";
+    a += "if [ -z \"$case_name\" ]; then\n";
+    a += "  echo \"bafflebench: no case on line $line of $cases_file\" >&2\n";
+    a += "  exit 1\n";
+    a += "fi\n";
+    a += "export OMP_NUM_THREADS=" + t + "\n";
+    a += "echo \"bafflebench: task $SLURM_ARRAY_TASK_ID runs $case_name on $(hostname) with "
+         "$OMP_NUM_THREADS threads\"\n";
+    a += "exec " + shell_quote(exe) + " run \"$case_name\" --fidelity " + shell_quote(fidelity) +
+         " --threads " + t + " --out " + shell_quote(out) + " --cache " + shell_quote(cache) + "\n";
+    return a;
+}
+
+// With the shared approach: the baffle cases whose free twin is also listed go to the second
+// array, the first lists those twins first, in the same order, then everything else.
+void split_branches(const std::vector<std::string>& names, SlurmPlan& plan) {
+    std::set<std::string> listed(names.begin(), names.end());
+    std::vector<std::string> twins, rest;
+    for (const auto& c : names) {
+        const auto dash = c.rfind('-');
+        if (dash == std::string::npos || c.substr(dash) != "-baffle") continue;
+        const std::string twin = c.substr(0, dash) + "-free";
+        if (!listed.count(twin)) continue;
+        plan.branches.push_back(c);
+        twins.push_back(twin);
+    }
+    std::set<std::string> moved(twins.begin(), twins.end());
+    moved.insert(plan.branches.begin(), plan.branches.end());
+    plan.cases = twins;
+    for (const auto& c : names)
+        if (!moved.count(c)) plan.cases.push_back(c);
+}
+
 }  // namespace
 
 SlurmPlan write_slurm_scripts(const std::vector<std::string>& case_names,
                               const std::string& bafflebench_exe, const std::string& fidelity,
                               const std::string& out_dir, const std::string& cache_dir,
                               int threads_per_task, const std::string& partition,
-                              const std::string& time_limit) {
+                              const std::string& time_limit, bool share_approach) {
     if (case_names.empty()) throw UserError("slurm: no cases to submit (all results are current)");
     for (const auto& c : case_names)
         if (c.empty() || has_space(c)) throw UserError("slurm: bad case name '" + c + "'");
@@ -184,45 +241,42 @@ SlurmPlan write_slurm_scripts(const std::vector<std::string>& case_names,
 
     SlurmPlan plan;
     plan.dir = (fs::path(out) / "slurm").string();
-    plan.cases = case_names;
+    if (share_approach)
+        split_branches(case_names, plan);
+    else
+        plan.cases = case_names;
     plan.array_script = (fs::path(plan.dir) / "bafflebench_array.sbatch").string();
+    if (!plan.branches.empty())
+        plan.branch_script = (fs::path(plan.dir) / "bafflebench_branch.sbatch").string();
     plan.finish_script = (fs::path(plan.dir) / "bafflebench_finish.sbatch").string();
     const std::string cases_txt = (fs::path(plan.dir) / "cases.txt").string();
+    const std::string branches_txt = (fs::path(plan.dir) / "branches.txt").string();
     fs::create_directories(plan.dir);
 
     std::string list;
-    for (const auto& c : case_names) list += c + "\n";
+    for (const auto& c : plan.cases) list += c + "\n";
     write_file(cases_txt, list, false);
+    std::error_code ec;
+    if (plan.branches.empty()) fs::remove(branches_txt, ec);  // an earlier plan's
 
-    const std::string n = std::to_string(case_names.size());
-    const std::string t = std::to_string(threads_per_task);
     const std::string common = common_directives(plan.dir, partition, time_limit);
 
-    std::string a;
-    a += "#!/bin/bash\n";
-    a += "# bafflebench: one Slurm array task per case (" + n + " cases, fidelity " + fidelity +
-         "). Generated; task i runs line i+1 of cases.txt.\n";
-    a += "#SBATCH --job-name=bafflebench\n";
-    a += "#SBATCH --array=0-" + std::to_string(case_names.size() - 1) + "\n";
-    a += "#SBATCH --ntasks=1\n";
-    a += "#SBATCH --cpus-per-task=" + t + "\n";
-    a += "#SBATCH --output=" + plan.dir + "/%A_%a.log\n";
-    a += common;
-    a += "set -euo pipefail\n";
-    a += "cases_file=" + shell_quote(cases_txt) + "\n";
-    a += ": \"${SLURM_ARRAY_TASK_ID:?not running as a Slurm array task}\"\n";
-    a += "line=$((SLURM_ARRAY_TASK_ID + 1))\n";
-    a += "case_name=$(sed -n \"${line}p\" \"$cases_file\")\n";
-    a += "if [ -z \"$case_name\" ]; then\n";
-    a += "  echo \"bafflebench: no case on line $line of $cases_file\" >&2\n";
-    a += "  exit 1\n";
-    a += "fi\n";
-    a += "export OMP_NUM_THREADS=" + t + "\n";
-    a += "echo \"bafflebench: task $SLURM_ARRAY_TASK_ID runs $case_name on $(hostname) with "
-         "$OMP_NUM_THREADS threads\"\n";
-    a += "exec " + shell_quote(exe) + " run \"$case_name\" --fidelity " + shell_quote(fidelity) +
-         " --threads " + t + " --out " + shell_quote(out) + " --cache " + shell_quote(cache) + "\n";
-    write_file(plan.array_script, a, true);
+    write_file(plan.array_script,
+               array_script_text(plan, cases_txt, plan.cases.size(), "bafflebench", "", fidelity,
+                                 exe, out, cache, threads_per_task, common),
+               true);
+    if (!plan.branches.empty()) {
+        std::string blist;
+        for (const auto& c : plan.branches) blist += c + "\n";
+        write_file(branches_txt, blist, false);
+        write_file(plan.branch_script,
+                   array_script_text(plan, branches_txt, plan.branches.size(), "bafflebench-branch",
+                                     "# Task i starts from the shared approach that task i of the "
+                                     "first array (its free twin) saves: submitted with "
+                                     "--dependency=aftercorr.\n",
+                                     fidelity, exe, out, cache, threads_per_task, common),
+                   true);
+    }
 
     std::string f;
     f += "#!/bin/bash\n";
@@ -241,7 +295,12 @@ SlurmPlan write_slurm_scripts(const std::vector<std::string>& case_names,
     f += "    echo \"bafflebench: no result for $c (see $out/slurm/*_*.log)\" >&2\n";
     f += "    missing=$((missing + 1))\n";
     f += "  fi\n";
-    f += "done < " + shell_quote(cases_txt) + "\n";
+    std::string lists = shell_quote(cases_txt);
+    if (!plan.branches.empty()) {
+        lists += ' ';
+        lists += shell_quote(branches_txt);
+    }
+    f += "done < <(cat " + lists + ")\n";
     f += "if [ \"$missing\" -gt 0 ]; then\n";
     f += "  echo \"bafflebench: $missing case(s) missing; fitting the results that arrived\" >&2\n";
     f += "fi\n";
@@ -253,16 +312,35 @@ SlurmPlan write_slurm_scripts(const std::vector<std::string>& case_names,
 
 std::string submit_slurm(const SlurmPlan& plan) {
     const std::string exe = find_on_path("sbatch");
-    if (exe.empty())
+    if (exe.empty()) {
+        if (plan.branch_script.empty())
+            throw UserError("sbatch not found: the scripts are in " + plan.dir +
+                            "; submit them on a Slurm cluster with: jid=$(sbatch --parsable " +
+                            plan.array_script + ") && sbatch --dependency=afterany:$jid " +
+                            plan.finish_script);
         throw UserError("sbatch not found: the scripts are in " + plan.dir +
                         "; submit them on a Slurm cluster with: jid=$(sbatch --parsable " +
-                        plan.array_script + ") && sbatch --dependency=afterany:$jid " +
+                        plan.array_script +
+                        ") && bid=$(sbatch --parsable --dependency=aftercorr:$jid "
+                        "--kill-on-invalid-dep=yes " +
+                        plan.branch_script + ") && sbatch --dependency=afterany:$jid:$bid " +
                         plan.finish_script);
+    }
     const std::string array_id = sbatch(exe, {}, plan.array_script);
     try {
+        std::string after = array_id, ids = array_id;
+        if (!plan.branch_script.empty()) {
+            // Task i of the branch array starts once task i of the first (its free twin, which
+            // saves the shared approach) has succeeded; if that fails, so does the branch task.
+            const std::string branch_id =
+                sbatch(exe, {"--dependency=aftercorr:" + array_id, "--kill-on-invalid-dep=yes"},
+                       plan.branch_script);
+            after += ":" + branch_id;
+            ids += " " + branch_id;
+        }
         const std::string finish_id =
-            sbatch(exe, {"--dependency=afterany:" + array_id}, plan.finish_script);
-        return array_id + " " + finish_id;
+            sbatch(exe, {"--dependency=afterany:" + after}, plan.finish_script);
+        return ids + " " + finish_id;
     } catch (const UserError& e) {
         throw UserError(
             std::string(e.what()) + " (the array job " + array_id +

@@ -251,7 +251,7 @@ void submit(const SweepPlan& p, const SweepOptions& o, const Fidelity& f) {
         if (e.status == kToRun) settled_packing(*e.c, f, o.run.cache_dir, 0, true);
     const SlurmPlan plan =
         write_slurm_scripts(names, self_exe(), o.run.fidelity, o.run.out_dir, o.run.cache_dir,
-                            p.threads, o.partition, o.time_limit);
+                            p.threads, o.partition, o.time_limit, shares_approach(o.run, f));
     const std::string ids = submit_slurm(plan);
     std::printf("submitted Slurm array + finish job: %s (scripts and logs in %s)\n", ids.c_str(),
                 plan.dir.c_str());

@@ -193,6 +193,53 @@ TEST(Slurm, SubmitSendsTheArrayThenTheFinishScriptAfterAnyOfTheArray) {
     EXPECT_EQ(calls[1], "--parsable --dependency=afterany:4241 " + p.finish_script);
 }
 
+// With the shared approach, a baffle case whose free twin is listed runs in a second array, task
+// i after task i of the first (its twin, which saves the approach): aftercorr, and the finish
+// job waits for both arrays. The tasks run the right cases and the finish names a missing one.
+TEST(Slurm, SharedApproachBaffleTasksRunAfterTheirTwinsTaskByTask) {
+    const fs::path d = fresh("branches");
+    const fs::path bin = d / "bin";
+    fs::create_directories(bin);
+    const fs::path rec = d / "sbatch_calls.txt";
+    write_exe(bin / "sbatch", "#!/bin/bash\necho \"$*\" >> '" + rec.string() +
+                                  "'\necho \"$((4240 + $(wc -l < '" + rec.string() + "')))\"\n");
+    const std::vector<std::string> cases = {"bi-psd2-a25-free", "mono-d10-a35-baffle",
+                                            "mono-d8-a30-baffle", "mono-d10-a35-free"};
+    const fs::path exe = fake_bafflebench(d);
+    const SlurmPlan p = write_slurm_scripts(cases, exe.string(), "quick", (d / "res").string(),
+                                            (d / "cache").string(), 1, "", "", true);
+    EXPECT_EQ(p.branches, std::vector<std::string>{"mono-d10-a35-baffle"});
+    // The twin first, then the rest in the given order; a baffle without its twin stays here.
+    EXPECT_EQ(p.cases, (std::vector<std::string>{"mono-d10-a35-free", "bi-psd2-a25-free",
+                                                 "mono-d8-a30-baffle"}));
+    ASSERT_FALSE(p.branch_script.empty());
+    EXPECT_EQ(sh("bash -n '" + p.branch_script + "'"), 0);
+    EXPECT_NE(slurp(p.branch_script).find("#SBATCH --array=0-0"), std::string::npos);
+    ASSERT_EQ(sh("SLURM_ARRAY_TASK_ID=0 bash '" + p.branch_script + "' >/dev/null"), 0);
+    ASSERT_EQ(sh("SLURM_ARRAY_TASK_ID=0 bash '" + p.array_script + "' >/dev/null"), 0);
+    const auto runs = lines(d / "calls.txt");
+    ASSERT_EQ(runs.size(), 2u);
+    EXPECT_NE(runs[0].find("[mono-d10-a35-baffle]"), std::string::npos) << runs[0];
+    EXPECT_NE(runs[1].find("[mono-d10-a35-free]"), std::string::npos) << runs[1];
+    // The finish script counts the branch array's cases too.
+    fs::remove(d / "calls.txt");
+    ASSERT_EQ(sh("bash '" + p.finish_script + "' 2>'" + (d / "finish.err").string() + "'"), 0);
+    EXPECT_NE(slurp(d / "finish.err").find("4 case(s) missing"), std::string::npos);
+
+    std::string ids;
+    {
+        PathGuard g(bin, false);
+        ids = submit_slurm(p);
+    }
+    EXPECT_EQ(ids, "4241 4242 4243");
+    const auto calls = lines(rec);
+    ASSERT_EQ(calls.size(), 3u);
+    EXPECT_EQ(calls[0], "--parsable " + p.array_script);
+    EXPECT_EQ(calls[1], "--parsable --dependency=aftercorr:4241 --kill-on-invalid-dep=yes " +
+                            p.branch_script);
+    EXPECT_EQ(calls[2], "--parsable --dependency=afterany:4241:4242 " + p.finish_script);
+}
+
 TEST(Slurm, FailedSubmissionIsAUserErrorWithSbatchsMessage) {
     const fs::path d = fresh("fail");
     const fs::path bin = d / "bin";
