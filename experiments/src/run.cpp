@@ -401,7 +401,7 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     record_run(scene, probes, pk, f, opt, every, wall, packing_time, share.from, rec);
     rec.attrs_str["end_reason"] = end_reason;
     summarise(c, f, rec);
-    const std::string path = result_path(opt.out_dir, c.name);
+    std::string path = result_path(opt.out_dir, c.name);
     write_results(path, c, f, rec);
     // The approach served its one purpose; the free twin saves another when it runs again.
     if (share.from) std::filesystem::remove(approach_path(opt.out_dir, c));
