@@ -53,8 +53,11 @@ ConvergenceCase study_case(const TradeStudy& s) {
     ConvergenceCase c;
     c.case_name = s.case_name, c.file = s.path, c.source = s.source;
     for (const auto& r : s.rungs) {
-        if (r.ladder == "young" && r.done() && r.young_modulus)
+        if (r.ladder == "young" && r.done() && r.young_modulus) {
             c.stiffness.push_back({r.name, *r.young_modulus, r.values});
+            // The paper profile's horizon is 6 s; a ladder that stops its rungs earlier says so.
+            if (r.max_time && *r.max_time < 5) c.horizon = std::max(c.horizon, *r.max_time);
+        }
         if (r.ladder != "realisation" || !r.done()) continue;
         c.seeds.push_back(r.name);
         for (const auto& [m, e] : r.effect_vs_base)
@@ -196,17 +199,18 @@ json::Value convergence_json(const Convergence& c) {
             std::snprintf(b, sizeof b, "%g", ms);
             meets[b] = x ? json::Value(*x) : json::Value(nullptr);
         }
-        cases[k.case_name] =
-            json::Object{{"file", k.file},
-                         {"source", k.source},
-                         {"rungs", rungs},
-                         {"realisation_rungs", seeds},
-                         {"scatter", scatter},
-                         {"scatter_from", k.scatter_from},
-                         {"change_5_to_50GPa", change},
-                         {"meets_rule", meets},
-                         {"pick_ms", k.pick_ms ? json::Value(*k.pick_ms) : json::Value(nullptr)},
-                         {"pick_note", k.pick_note}};
+        cases[k.case_name] = json::Object{
+            {"file", k.file},
+            {"source", k.source},
+            {"rungs", rungs},
+            {"realisation_rungs", seeds},
+            {"scatter", scatter},
+            {"scatter_from", k.scatter_from},
+            {"change_5_to_50GPa", change},
+            {"meets_rule", meets},
+            {"pick_ms", k.pick_ms ? json::Value(*k.pick_ms) : json::Value(nullptr)},
+            {"pick_note", k.pick_note},
+            {"horizon_s", k.horizon > 0 ? json::Value(k.horizon) : json::Value(nullptr)}};
     }
     return json::Object{{"intervals_ms", intervals},
                         {"metric_names", "F_<R1|R2>_peak_<mean|inst>_<interval>ms"},

@@ -50,6 +50,9 @@ struct ConvergenceCase {
     std::optional<double> pick_ms;
     std::string pick_note;
     bool has_peaks = false;  // any force_peak_metric value in the rungs
+    // The stiffness rungs' common horizon (s) when the ladder file cut it short of the profile's
+    // (its force peaks only are compared), else 0.
+    double horizon = 0;
 };
 
 struct Convergence {

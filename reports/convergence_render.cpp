@@ -125,6 +125,16 @@ std::string missing_note(const ConvergenceCase& c) {
            "shown.";
 }
 
+// The stiffness rungs stopped short of the end criterion (experiments/tradeoff/ladders.json).
+std::string horizon_note(const ConvergenceCase& k) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.3g s", k.horizon);
+    return std::string("These rungs run to ") + b +
+           " (the ladder file's horizon for this case, past both force peaks), not to the end "
+           "criterion: the force peaks are the full run's, values that need the end of the run "
+           "are not.";
+}
+
 }  // namespace
 
 std::string convergence_html(const Convergence& c) {
@@ -137,6 +147,7 @@ std::string convergence_html(const Convergence& c) {
           << html_escape(k.scatter_from.empty() ? "no realisation rung" : k.scatter_from)
           << ".</p>\n";
         if (const auto m = missing_note(k); !m.empty()) h << "<p>" << html_escape(m) << "</p>\n";
+        if (k.horizon > 0) h << "<p>" << html_escape(horizon_note(k)) << "</p>\n";
         for (const char* row : {"R1", "R2"}) {
             h << "<p>" << row << ":</p>\n";
             html_grid(row_grid(k, row), h);
@@ -155,6 +166,7 @@ std::string convergence_markdown(const Convergence& c) {
         md << "\n### " << k.case_name << "\n\nFile: `" << k.file << "`; scatter from "
            << (k.scatter_from.empty() ? "no realisation rung" : k.scatter_from) << ".\n\n";
         if (const auto m = missing_note(k); !m.empty()) md << m << "\n\n";
+        if (k.horizon > 0) md << horizon_note(k) << "\n\n";
         for (const char* row : {"R1", "R2"}) {
             md << row << ":\n\n";
             md_grid(row_grid(k, row), md);

@@ -135,6 +135,7 @@ TradeStudy read_tradeoff(const std::string& path, const std::string& source) {
             r.skin_diameters = opt_num(rv, "skin_diameters");
             r.sample_interval = opt_num(rv, "sample_interval");
             r.seed = opt_num(rv, "seed");
+            r.max_time = opt_num(rv, "max_time");
             r.wall_time = opt_num(rv, "wall_time");
             r.particle_steps = opt_num(rv, "particle_steps");
             r.speedup = opt_num(rv, "speedup");
@@ -343,7 +344,8 @@ json::Value tradeoff_json(const TradeSet& set) {
                                           {"periods", opt_json(r.periods)},
                                           {"skin_diameters", opt_json(r.skin_diameters)},
                                           {"sample_interval", opt_json(r.sample_interval)},
-                                          {"seed", opt_json(r.seed)}}},
+                                          {"seed", opt_json(r.seed)},
+                                          {"max_time", opt_json(r.max_time)}}},
                 {"wall_time", opt_json(r.wall_time)},
                 {"particle_steps", opt_json(r.particle_steps)},
                 {"speedup", opt_json(r.speedup)},

@@ -16,7 +16,7 @@ struct TradeRung {
     std::string name, ladder, label, base, status;
     // Settings (absent when the file gives none).
     std::optional<double> young_modulus, dt, dt_over_rayleigh, periods, skin_diameters,
-        sample_interval, seed;
+        sample_interval, seed, max_time;
     std::optional<double> wall_time, particle_steps, speedup, max_abs_error;
     std::string max_abs_error_metric;
     bool wall_includes_packing = false;  // the run could not separate its packing time

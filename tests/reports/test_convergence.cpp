@@ -174,3 +174,28 @@ TEST(Convergence, APickByCoincidenceAndAMissingRuleCaseAreSaid) {
         << c.pick_note;
     EXPECT_NE(c.pick_note.find("not applied yet"), std::string::npos) << c.pick_note;
 }
+
+// A ladder that stops a case's rungs short of the end criterion (ladders.json max_time): the
+// section says the rungs run to that horizon; without one it says nothing of the kind.
+TEST(Convergence, AShortHorizonIsSaid) {
+    const auto root = bbtest::fresh_dir("convergence_horizon");
+    std::vector<TradeRungSpec> d7 = {
+        {"E50GPa", "young", "", 5e10, 1, peaks({600, 500, 400, 300, 280}), {}},
+        {"E5GPa", "young", "E50GPa", 5e9, 1, peaks({420, 450, 390, 286, 279}), {}}};
+    for (auto& r : d7) r.max_time = 1.3;
+    bbtest::write_trade_file(root / "results", "mono-d7-a45-baffle", d7);
+    bbtest::write_trade_file(
+        root / "results", "mono-d10-a35-baffle",
+        {{"E50GPa", "young", "", 5e10, 1, peaks({430, 320, 270, 212, 191}), {}},
+         {"E5GPa", "young", "E50GPa", 5e9, 1, peaks({470, 384, 295, 205, 189}), {}}});
+    const auto c = bb::report::force_convergence(
+        bb::report::find_tradeoffs((root / "results").string(), (root / "none").string()));
+    ASSERT_EQ(c.cases.size(), 2u);
+    const std::string md = bb::report::convergence_markdown(c);
+    for (const auto& k : c.cases)
+        EXPECT_EQ(k.horizon, k.case_name == "mono-d7-a45-baffle" ? 1.3 : 0.0) << k.case_name;
+    const auto at = md.find("These rungs run to 1.3 s");
+    ASSERT_NE(at, std::string::npos) << md;
+    EXPECT_GT(at, md.find("### mono-d7-a45-baffle"));  // under the 7 mm case, once
+    EXPECT_EQ(md.find("These rungs run to", at + 1), std::string::npos);
+}

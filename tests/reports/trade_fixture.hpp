@@ -20,6 +20,7 @@ struct TradeRungSpec {
     std::map<std::string, double> effect;  // effect_vs_base
     std::string status = "done";
     std::string label;
+    double max_time = 0;  // > 0: written as the rung's horizon setting
     TradeRungSpec(std::string n, std::string l, std::string b, double e, double p,
                   std::map<std::string, double> v, std::map<std::string, double> eff,
                   std::string st = "done", std::string lab = "")
@@ -42,7 +43,7 @@ inline bb::json::Value trade_file(const std::string& case_name,
         bb::json::Object v, e;
         for (const auto& [m, x] : r.values) v[m] = x, metrics[m] = true;
         for (const auto& [m, x] : r.effect) e[m] = x, metrics[m] = true;
-        rs.push_back(bb::json::Object{
+        bb::json::Object rung{
             {"name", r.name},
             {"ladder", r.ladder},
             {"label", r.label.empty() ? r.name : r.label},
@@ -52,7 +53,9 @@ inline bb::json::Value trade_file(const std::string& case_name,
             {"periods", r.periods},
             {"values", v},
             {"effect_vs_base", e},
-            {"error_vs_reference", bb::json::Object{}}});
+            {"error_vs_reference", bb::json::Object{}}};
+        if (r.max_time > 0) rung["max_time"] = r.max_time;
+        rs.push_back(rung);
     }
     bb::json::Array ms;
     for (const auto& [m, x] : metrics) ms.push_back(m);
