@@ -156,6 +156,16 @@ std::string sbatch(const std::string& exe, const std::vector<std::string>& extra
     return id;
 }
 
+// The #SBATCH lines of a one-task job (`extra`: more directives), then strict bash. Directives
+// must come before the first command: sbatch stops reading them there.
+std::string sbatch_header(const std::string& job_name, const std::string& extra,
+                          const std::string& cpus, const std::string& output,
+                          const std::string& common) {
+    return "#SBATCH --job-name=" + job_name + "\n" + extra + "#SBATCH --ntasks=1\n" +
+           "#SBATCH --cpus-per-task=" + cpus + "\n" + "#SBATCH --output=" + output + "\n" + common +
+           "set -euo pipefail\n";
+}
+
 // One job-array script: task i runs line i+1 of `list_file`.
 std::string array_script_text(const SlurmPlan& plan, const std::string& list_file, size_t n_cases,
                               const std::string& job_name, const std::string& note,
@@ -169,13 +179,8 @@ std::string array_script_text(const SlurmPlan& plan, const std::string& list_fil
     a += "# bafflebench: one Slurm array task per case (" + n + " cases, fidelity " + fidelity +
          "). Generated; task i runs line i+1 of " + fs::path(list_file).filename().string() + ".\n";
     a += note;
-    a += "#SBATCH --job-name=" + job_name + "\n";
-    a += "#SBATCH --array=0-" + std::to_string(n_cases - 1) + "\n";
-    a += "#SBATCH --ntasks=1\n";
-    a += "#SBATCH --cpus-per-task=" + t + "\n";
-    a += "#SBATCH --output=" + plan.dir + "/%A_%a.log\n";
-    a += common;
-    a += "set -euo pipefail\n";
+    a += sbatch_header(job_name, "#SBATCH --array=0-" + std::to_string(n_cases - 1) + "\n", t,
+                       plan.dir + "/%A_%a.log", common);
     a += "cases_file=" + shell_quote(list_file) + "\n";
     a += ": \"${SLURM_ARRAY_TASK_ID:?not running as a Slurm array task}\"\n";
     a += "line=$((SLURM_ARRAY_TASK_ID + 1))\n";
@@ -282,12 +287,7 @@ SlurmPlan write_slurm_scripts(const std::vector<std::string>& case_names,
     f += "#!/bin/bash\n";
     f += "# bafflebench: fit and report once every array task has ended (submitted with "
          "--dependency=afterany). Generated.\n";
-    f += "#SBATCH --job-name=bafflebench-finish\n";
-    f += "#SBATCH --ntasks=1\n";
-    f += "#SBATCH --cpus-per-task=1\n";
-    f += "#SBATCH --output=" + plan.dir + "/finish_%j.log\n";
-    f += common;
-    f += "set -euo pipefail\n";
+    f += sbatch_header("bafflebench-finish", "", "1", plan.dir + "/finish_%j.log", common);
     f += "out=" + shell_quote(out) + "\n";
     f += "missing=0\n";
     f += "while IFS= read -r c; do\n";

@@ -80,6 +80,12 @@ fs::path fake_bafflebench(const fs::path& dir) {
     return exe;
 }
 
+// submit_slurm with the fake sbatch of `bin` first on PATH.
+std::string submit_on_path(const fs::path& bin, const SlurmPlan& p) {
+    PathGuard g(bin, false);
+    return submit_slurm(p);
+}
+
 const std::vector<std::string> kCases = {"mono-d10-a35-free", "mono-d10-a35-baffle",
                                          "bi-psd2-a25-free"};
 
@@ -181,12 +187,7 @@ TEST(Slurm, SubmitSendsTheArrayThenTheFinishScriptAfterAnyOfTheArray) {
                   rec.string() + "')));cl1\"\n");
     const SlurmPlan p = write_slurm_scripts(kCases, "bafflebench", "quick", (d / "res").string(),
                                             (d / "cache").string(), 2, "", "01:00:00");
-    std::string ids;
-    {
-        PathGuard g(bin, false);
-        ids = submit_slurm(p);
-    }
-    EXPECT_EQ(ids, "4241 4242");
+    EXPECT_EQ(submit_on_path(bin, p), "4241 4242");
     const auto calls = lines(rec);
     ASSERT_EQ(calls.size(), 2u);
     EXPECT_EQ(calls[0], "--parsable " + p.array_script);
@@ -226,12 +227,7 @@ TEST(Slurm, SharedApproachBaffleTasksRunAfterTheirTwinsTaskByTask) {
     ASSERT_EQ(sh("bash '" + p.finish_script + "' 2>'" + (d / "finish.err").string() + "'"), 0);
     EXPECT_NE(slurp(d / "finish.err").find("4 case(s) missing"), std::string::npos);
 
-    std::string ids;
-    {
-        PathGuard g(bin, false);
-        ids = submit_slurm(p);
-    }
-    EXPECT_EQ(ids, "4241 4242 4243");
+    EXPECT_EQ(submit_on_path(bin, p), "4241 4242 4243");
     const auto calls = lines(rec);
     ASSERT_EQ(calls.size(), 3u);
     EXPECT_EQ(calls[0], "--parsable " + p.array_script);
