@@ -110,6 +110,9 @@ void apply_rule(ConvergenceCase& c, const std::vector<ConvergenceCase>& all) {
         }
         if (!c.pick_ms && c.meets[ms].value_or(false)) c.pick_ms = ms;
     }
+    // Settled: met here and at every longer interval (all judged).
+    for (auto it = c.meets.rbegin(); it != c.meets.rend() && it->second.value_or(false); ++it)
+        c.settled_ms = it->first;
     bool judged = false;
     for (const auto& [ms, m] : c.meets) judged = judged || m.has_value();
     if (c.pick_ms) {
@@ -127,6 +130,22 @@ void apply_rule(ConvergenceCase& c, const std::vector<ConvergenceCase>& all) {
     else
         c.pick_note = "no interval meets the rule here" +
                       std::string(c.why_not_judged.empty() ? "" : " (some intervals not judged)");
+}
+
+// The reading that asks the bound at the pick and at every longer interval: the largest of the
+// cases' settled intervals, when every case has one.
+void add_settled_reading(Convergence& out) {
+    std::vector<std::string> each;
+    for (const auto& c : out.cases) {
+        if (!c.settled_ms) return;
+        out.settled_ms = std::max(out.settled_ms.value_or(0.0), *c.settled_ms);
+        each.push_back(c.case_name + " " + ms_text(*c.settled_ms));
+    }
+    if (out.settled_ms)
+        out.pick_note +=
+            ". Read as met at that interval and at every longer one "
+            "(experiments/CHOICES.md): " +
+            ms_text(*out.settled_ms) + " on every case (" + join(each) + ")";
 }
 
 }  // namespace
@@ -165,6 +184,7 @@ Convergence force_convergence(const TradeSet& set) {
         for (const auto& c : out.cases)
             if (c.pick_note.find("coincidence") != std::string::npos)
                 out.pick_note += "; " + c.case_name + ": " + c.pick_note;
+        add_settled_reading(out);
         return out;
     }
     std::vector<std::string> undecided;
@@ -212,12 +232,14 @@ json::Value convergence_json(const Convergence& c) {
             {"pick_note", k.pick_note},
             {"horizon_s", k.horizon > 0 ? json::Value(k.horizon) : json::Value(nullptr)}};
     }
-    return json::Object{{"intervals_ms", intervals},
-                        {"metric_names", "F_<R1|R2>_peak_<mean|inst>_<interval>ms"},
-                        {"max_change", kConvergenceChange},
-                        {"pick_ms", c.pick_ms ? json::Value(*c.pick_ms) : json::Value(nullptr)},
-                        {"pick_note", c.pick_note},
-                        {"cases", cases}};
+    return json::Object{
+        {"intervals_ms", intervals},
+        {"metric_names", "F_<R1|R2>_peak_<mean|inst>_<interval>ms"},
+        {"max_change", kConvergenceChange},
+        {"pick_ms", c.pick_ms ? json::Value(*c.pick_ms) : json::Value(nullptr)},
+        {"pick_note", c.pick_note},
+        {"settled_pick_ms", c.settled_ms ? json::Value(*c.settled_ms) : json::Value(nullptr)},
+        {"cases", cases}};
 }
 
 }  // namespace bb::report

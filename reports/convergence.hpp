@@ -49,6 +49,9 @@ struct ConvergenceCase {
     std::map<double, std::string> why_not_judged;
     std::optional<double> pick_ms;
     std::string pick_note;
+    // The smallest interval at which the rule is met there and at every longer interval (the
+    // reading of experiments/CHOICES.md that a coincidence cannot meet).
+    std::optional<double> settled_ms;
     bool has_peaks = false;  // any force_peak_metric value in the rungs
     // The stiffness rungs' common horizon (s) when the ladder file cut it short of the profile's
     // (its force peaks only are compared), else 0.
@@ -57,7 +60,8 @@ struct ConvergenceCase {
 
 struct Convergence {
     std::vector<ConvergenceCase> cases;
-    std::optional<double> pick_ms;  // the rule over every case of the table
+    std::optional<double> pick_ms;     // the rule over every case of the table
+    std::optional<double> settled_ms;  // the settled reading over every case: the largest
     std::string pick_note;
 };
 

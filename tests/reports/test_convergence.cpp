@@ -97,6 +97,10 @@ TEST(Convergence, ChangesScatterAndThePickedInterval) {
     EXPECT_EQ(*c.pick_ms, 5);
     EXPECT_EQ(c.pick_note.rfind("5 ms: the smallest interval meeting the rule on every case", 0),
               0u);
+    // No coincidence here: the settled reading agrees with the pick.
+    EXPECT_EQ(d10.settled_ms, 5.0);
+    EXPECT_EQ(d7.settled_ms, 2.0);
+    EXPECT_EQ(c.settled_ms, 5.0);
 }
 
 TEST(Convergence, WithoutTheStiffRungsNothingIsPicked) {
@@ -173,6 +177,13 @@ TEST(Convergence, APickByCoincidenceAndAMissingRuleCaseAreSaid) {
     EXPECT_NE(c.pick_note.find("the rule also needs mono-d7-a45-baffle"), std::string::npos)
         << c.pick_note;
     EXPECT_NE(c.pick_note.find("not applied yet"), std::string::npos) << c.pick_note;
+    // Read as met at the pick and at every longer interval: 2 ms (1 ms fails).
+    EXPECT_EQ(c.cases[0].settled_ms, 2.0);
+    ASSERT_TRUE(c.settled_ms);
+    EXPECT_EQ(*c.settled_ms, 2.0);
+    EXPECT_NE(c.pick_note.find("at every longer one (experiments/CHOICES.md): 2 ms on every case"),
+              std::string::npos)
+        << c.pick_note;
 }
 
 // A ladder that stops a case's rungs short of the end criterion (ladders.json max_time): the
