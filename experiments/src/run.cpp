@@ -208,6 +208,14 @@ void maybe_save_approach(Sharing& sh, const FlumeScene& scene, Probes& probes,
     sh.save_path.clear();
 }
 
+// Feeds the end criterion the approach's samples, as this run would have seen them (the rows not
+// yet reached: their watched values are zero). True when one of them would have stopped it.
+bool replay(EndCriterion& end, const Approach& a) {
+    bool stop = false;
+    for (const auto& s : a.samples) stop = end.observe({s[0], s[1], s[2], {}}).has_value() || stop;
+    return stop;
+}
+
 // What the end criterion sees at a sample.
 EndCriterion::Sample end_sample(const FlumeScene& scene, const Probes& probes) {
     const engine::Simulation& sim = *scene.sim;
@@ -228,8 +236,7 @@ std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fi
     const double dt = sim.dt();
     EndCriterion end(c.baffles(), scene.ledger, scene.e0);
     if (share.from) {
-        // The samples up to the save, as this run would have seen them (rows not yet reached).
-        for (const auto& s : share.from->samples) end.observe({s[0], s[1], s[2], {}});
+        replay(end, *share.from);  // checked not to stop before the save (stops_before_save)
     } else {
         probes.sample();
         const auto s0 = end_sample(scene, probes);
@@ -316,9 +323,7 @@ bool stops_before_save(const Approach& a, const Case& c, const FlumeScene& scene
                        const Fidelity& f) {
     if (!f.early_stop) return false;
     EndCriterion end(c.baffles(), scene.ledger, scene.e0);
-    for (const auto& s : a.samples)
-        if (end.observe({s[0], s[1], s[2], {}})) return true;
-    return false;
+    return replay(end, a);
 }
 
 // Which side of the shared approach this run is on: a baffle run returns its twin's saved
