@@ -39,6 +39,7 @@ quick: build
 	$(BIN) sweep --set quick --fidelity quick --jobs $(QUICK_JOBS) --threads-per-job 1 --out $(RESULTS)
 	$(BIN) fit --source results --results $(RESULTS) --json $(RESULTS)/fit.json
 	$(BIN) report --results $(RESULTS) --out reports/out
+	$(BIN) reference --compare --results $(RESULTS)
 
 # All 96 cases. SCHEDULER=slurm submits a job array (one case per task) and a fit + report job
 # that depends on it (the report then lands in $(RESULTS)/report).
@@ -50,6 +51,7 @@ else
 	$(BIN) sweep --set full --fidelity $(FIDELITY) --jobs $(JOBS) --out $(RESULTS)
 	$(BIN) fit --source results --results $(RESULTS) --json $(RESULTS)/fit.json
 	$(BIN) report --results $(RESULTS) --out reports/out
+	$(BIN) reference --compare --results $(RESULTS)
 endif
 
 # The committed "what you should get": reports/reference/ from the study in $(RESULTS) (run

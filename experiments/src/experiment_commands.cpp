@@ -225,7 +225,9 @@ void add_reference(CLI::App& app) {
         "reference",
         "Write reports/reference/ from a finished study: its report.md and diff.json, the fit, "
         "cases.csv (every case's compared metrics, revision, fidelity, wall time, particle-steps) "
-        "and stamp.json (what it depends on). --check: say whether the committed one is stale.");
+        "and stamp.json (what it depends on). --check: say whether the committed one is stale. "
+        "--compare: compare the results with it case by case (the same number, within the "
+        "realisation band, outside) and write nothing.");
     cmd->add_option("--results", r->results_dir, "folder of <case>.h5 results")
         ->capture_default_str();
     cmd->add_option("--report", r->report_dir, "folder of the report of those results")
@@ -235,7 +237,26 @@ void add_reference(CLI::App& app) {
     cmd->add_option("--fidelity", r->fidelity, "the fidelity of the study")->capture_default_str();
     auto check = std::make_shared<bool>(false);
     cmd->add_flag("--check", *check, "check the reference folder against the code; write nothing");
-    cmd->callback([r, check]() {
+    auto compare = std::make_shared<bool>(false);
+    auto seed = std::make_shared<int>(0);
+    cmd->add_flag("--compare", *compare,
+                  "compare the current results of --results with the reference folder (--out); "
+                  "write nothing")
+        ->excludes("--check");
+    cmd->add_option("--seed", *seed,
+                    "with --compare: the packing seed the results were run with (run/sweep "
+                    "--seed), to compare another realisation")
+        ->check(CLI::PositiveNumber);
+    cmd->callback([r, check, compare, seed]() {
+        if (*compare) {
+            CompareRequest q;
+            q.results_dir = r->results_dir;
+            q.reference_out = r->out_dir;
+            q.seed = *seed;
+            std::cout << compare_with_reference(q).text;
+            return;
+        }
+        if (*seed > 0) throw UserError("--seed goes with --compare");
         if (!*check) {
             std::cout << ship_reference(*r) << "\n";
             return;

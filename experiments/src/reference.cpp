@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "catalog.hpp"
 #include "fidelity.hpp"
 #include "hash.hpp"
+#include "io/csv.hpp"
 #include "io/error.hpp"
 #include "reference_tables.hpp"
 #include "registry.hpp"
@@ -217,6 +220,187 @@ std::string ship_reference(const ShipRequest& r) {
                   r.out_dir.c_str(), t.current, all_cases().size(), r.fidelity.c_str(),
                   t.wall / 3600, t.particle_steps);
     return line;
+}
+
+Bands realisation_bands(const std::string& tradeoff_dir) {
+    std::map<std::string, std::map<std::string, std::vector<double>>> diffs;
+    Bands out;
+    std::vector<fs::path> files;
+    if (fs::is_directory(tradeoff_dir))
+        for (const auto& e : fs::directory_iterator(tradeoff_dir))
+            if (e.path().extension() == ".json" && e.path().filename() != "ladders.json")
+                files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& file : files) {
+        const json::Value t = json::parse_file(file.string());
+        if (!t.has("rungs")) continue;
+        const std::string case_name = t.get("case", file.stem().string());
+        const std::string variant = case_name.substr(case_name.rfind('-') + 1);
+        for (const auto& rung : t.at("rungs").array()) {
+            if (rung.get("ladder", "") != "realisation" || rung.get("status", "") != "done" ||
+                !rung.has("effect_vs_base"))
+                continue;
+            const std::string who = case_name + " " + rung.get("name", "?");
+            for (const auto& [m, v] : rung.at("effect_vs_base").object()) {
+                if (!v.is_number() || !std::isfinite(v.number())) continue;
+                diffs[variant][m].push_back(v.number());
+                out[variant][m].rungs.push_back(who);
+            }
+        }
+    }
+    for (auto& [variant, by_metric] : out)
+        for (auto& [m, b] : by_metric) {
+            const auto& d = diffs[variant][m];
+            double ss = 0;
+            for (double x : d) ss += x * x;
+            b.band = 2 * std::sqrt(ss / static_cast<double>(d.size()));
+        }
+    return out;
+}
+
+Comparison compare_with_reference(const CompareRequest& r) {
+    const fs::path ref_out(r.reference_out);
+    const fs::path stamp_path = ref_out / "stamp.json";
+    const fs::path ref_csv = ref_out / "cases.csv";
+    for (const auto& p : {stamp_path, ref_csv})
+        if (!fs::exists(p))
+            throw UserError("'" + p.string() + "' is missing: '" + r.reference_out +
+                            "' is not a reference folder (bafflebench reference writes one)");
+    const json::Value stamp = json::parse_file(stamp_path.string());
+    const std::string fidelity = stamp.at("depends_on").at("fidelity").string("fidelity");
+    if (!fs::is_directory(r.results_dir))
+        throw UserError("no results folder '" + r.results_dir + "'");
+
+    Fidelity f = load_fidelity(fidelity);
+    if (r.seed > 0) f.seed = r.seed;
+    ShipRequest ship;
+    ship.results_dir = r.results_dir;
+    const CasesTable mine_t = cases_table(ship, f, ref::reference_dir());
+    const csv::Table ref = csv::read_file(ref_csv.string());
+    const csv::Table mine = csv::parse(mine_t.csv, r.results_dir + " (its cases table)");
+
+    const std::string tdir = r.tradeoff_dir.empty()
+                                 ? (fs::path(experiments_dir()) / "tradeoff").string()
+                                 : r.tradeoff_dir;
+    const auto bands = realisation_bands(tdir);
+    static const std::map<std::string, MetricBand> none;
+    auto bands_of = [&](const std::string& case_name) -> const std::map<std::string, MetricBand>& {
+        const auto v = bands.find(case_name.substr(case_name.rfind('-') + 1));
+        return v == bands.end() ? none : v->second;
+    };
+
+    std::map<std::string, size_t> mine_row;
+    for (size_t i = 0; i < mine.size(); ++i) mine_row[mine.field(i, "case")] = i;
+    // The metric columns: those after end_reason that both tables have.
+    std::vector<std::string> cols;
+    bool after = false;
+    for (const auto& h : ref.header) {
+        if (after && mine.has_column(h)) cols.push_back(h);
+        if (h == "end_reason") after = true;
+    }
+
+    Comparison c;
+    std::string per_case, outside_lines;
+    char b[512];
+    for (size_t i = 0; i < ref.size(); ++i) {
+        if (ref.field(i, "state") != "current") continue;
+        const std::string name = ref.field(i, "case");
+        const auto it = mine_row.find(name);
+        if (it == mine_row.end() || mine.field(it->second, "state") != "current") {
+            ++c.cases_missing;
+            continue;
+        }
+        ++c.cases;
+        const size_t j = it->second;
+        const auto& vb = bands_of(name);
+        int same = 0, within = 0, outside = 0, nj = 0;
+        double worst = -1;
+        std::string worst_m;
+        for (const auto& m : cols) {
+            const std::string& a_s = ref.field(i, m);
+            const std::string& b_s = mine.field(j, m);
+            if (a_s.empty() && b_s.empty()) continue;
+            if (a_s == b_s) {
+                ++same;
+                continue;
+            }
+            const auto band = vb.find(m);
+            if (a_s.empty() || b_s.empty() || band == vb.end()) {
+                ++nj;
+                continue;
+            }
+            const double a = ref.number(i, m), v = mine.number(j, m);
+            if (a == 0) {
+                ++nj;
+                continue;
+            }
+            const double d = (v - a) / std::fabs(a);
+            if (std::fabs(d) > worst) {
+                worst = std::fabs(d);
+                worst_m = m;
+            }
+            if (std::fabs(d) <= band->second.band) {
+                ++within;
+            } else {
+                ++outside;
+                std::snprintf(b, sizeof b,
+                              "  %-24s %-24s %12.6g -> %-12.6g %+7.1f %% (band %.1f %%)\n",
+                              name.c_str(), m.c_str(), a, v, 100 * d, 100 * band->second.band);
+                outside_lines += b;
+            }
+        }
+        c.same += same;
+        c.within += within;
+        c.outside += outside;
+        c.not_judged += nj;
+        std::snprintf(b, sizeof b, "  %-24s %3d same, %3d within, %3d outside, %3d not judged",
+                      name.c_str(), same, within, outside, nj);
+        per_case += b;
+        if (worst >= 0) {
+            std::snprintf(b, sizeof b, "; largest difference %s %.1f %%", worst_m.c_str(),
+                          100 * worst);
+            per_case += b;
+        }
+        per_case += "\n";
+    }
+
+    std::string& t = c.text;
+    t = "results '" + r.results_dir + "'" +
+        (r.seed > 0 ? " (packing seed " + std::to_string(r.seed) + ")" : std::string()) +
+        " against the reference '" + r.reference_out + "' (" + fidelity + "):\n";
+    std::snprintf(b, sizeof b,
+                  "  %d case(s) compared; %d of the reference's cases have no current result "
+                  "there\n",
+                  c.cases, c.cases_missing);
+    t += b;
+    std::snprintf(b, sizeof b,
+                  "  metrics: %d the same number, %d within the realisation band, %d outside, %d "
+                  "not judged (no band measured for the metric, or a zero reference)\n",
+                  c.same, c.within, c.outside, c.not_judged);
+    t += b;
+    t += "  band: twice the RMS relative seed-to-seed difference of the committed trade study's "
+         "realisation rungs (" +
+         tdir + ")";
+    if (bands.empty()) {
+        t += ": none found, nothing can be judged";
+    } else {
+        std::vector<std::string> from;
+        for (const auto& [variant, by_metric] : bands)
+            for (const auto& [m, band] : by_metric)
+                for (const auto& w : band.rungs)
+                    if (std::find(from.begin(), from.end(), w) == from.end()) from.push_back(w);
+        t += ": ";
+        for (size_t k = 0; k < from.size(); ++k) t += (k ? ", " : "") + from[k];
+    }
+    t += "\n";
+    if (c.cases == 0) {
+        t += "  nothing to compare: no case is current in both (another fidelity? another seed: "
+             "--seed)\n";
+        return c;
+    }
+    t += "per case:\n" + per_case;
+    if (!outside_lines.empty()) t += "outside the band:\n" + outside_lines;
+    return c;
 }
 
 }  // namespace bb::exp

@@ -5,6 +5,7 @@
 // A reference is stale when any of that changed since it was made (a probe, a metric definition,
 // the profile, a choice's default, a published table, a tolerance or a claim); a test then fails
 // until it is regenerated (`make reference`).
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,39 @@ struct ShipRequest {
 // the catalog without a current result at the fidelity are listed as such in cases.csv and
 // counted in stamp.json. Returns a one-line summary.
 std::string ship_reference(const ShipRequest& r);
+
+// How another run of the study compares with a committed reference (`reference --compare`): for
+// every case current in both and every compared metric, the same number (as cases.csv prints it,
+// 6 significant digits), within the realisation band, outside it, or not judged (no band for the
+// metric, or a published zero). The band of a metric is twice the root mean square of the
+// relative seed-to-seed differences (`effect_vs_base`) of the done realisation rungs of the
+// committed trade study: about a 95 % interval of the difference two realisations of a case make,
+// measured on the trade study's cases only (other cases may scatter more; few rungs make it rough).
+struct CompareRequest {
+    std::string results_dir = "results";
+    std::string reference_out = "reports/reference";
+    int seed = 0;              // the results' packing seed; 0: the profile's own
+    std::string tradeoff_dir;  // committed trade files; empty: experiments/tradeoff
+};
+
+struct MetricBand {
+    double band = 0;                 // 2 x RMS of the relative differences
+    std::vector<std::string> rungs;  // "<case> <rung>" the differences came from
+};
+
+// Per case variant ("baffle", "free": a free run's M1 depth is another quantity than the pile-up
+// a baffle run measures there) and metric, from the done realisation rungs of every trade file in
+// `tradeoff_dir`.
+using Bands = std::map<std::string, std::map<std::string, MetricBand>>;
+Bands realisation_bands(const std::string& tradeoff_dir);
+
+struct Comparison {
+    int cases = 0;          // current in both
+    int cases_missing = 0;  // current in the reference, not in the results
+    int same = 0, within = 0, outside = 0, not_judged = 0;
+    std::string text;  // the printed report: summary, per-case lines, the metrics outside
+};
+
+Comparison compare_with_reference(const CompareRequest& r);
 
 }  // namespace bb::exp

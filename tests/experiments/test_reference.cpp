@@ -2,13 +2,17 @@
 // of now, and a change of a table, a tolerance or the probes' key is detected.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "catalog.hpp"
+#include "fidelity.hpp"
 #include "io/error.hpp"
 #include "io/json.hpp"
 #include "reference.hpp"
 #include "reference_tables.hpp"
+#include "run.hpp"
 #include "scratch.hpp"
 
 using namespace bb;
@@ -35,7 +39,101 @@ Stamped stamped(const std::string& name) {
     return s;
 }
 
+// A quick results file of `case_name` made with packing seed `seed`, with these summary values.
+void fake_quick_result(const fs::path& dir, const std::string& case_name, int seed,
+                       const std::map<std::string, double>& summary) {
+    const exp::Case& c = exp::find_case(case_name);
+    exp::Fidelity f = exp::load_fidelity("quick");
+    f.seed = seed;
+    exp::RunRecord rec;
+    rec.series["t"] = {0, 1e-3};
+    rec.summary = summary;
+    rec.attrs_num["wall_time"] = 10;
+    rec.attrs_num["particle_steps"] = 1e9;
+    rec.attrs_str["end_reason"] = "test";
+    fs::create_directories(dir);
+    exp::write_results(exp::result_path(dir.string(), c.name), c, f, rec);
+}
+
 }  // namespace
+
+// `reference --compare`: the same printed number, within the realisation band (twice the RMS of
+// the trade study's seed-to-seed differences, per variant), outside it, or not judged.
+TEST(Reference, CompareJudgesEachMetricAgainstTheRealisationBand) {
+    const fs::path d = test::scratch_dir("ref_compare");
+    const fs::path ref = d / "reference", trade = d / "tradeoff", mine = d / "results";
+    fs::create_directories(ref);
+    fs::create_directories(trade);
+    json::write_file(
+        (ref / "stamp.json").string(),
+        json::Object{{"depends_on", exp::reference_dependencies("quick", ref::reference_dir())}});
+    std::ofstream(ref / "cases.csv")
+        << "case,state,fidelity,git_revision,wall_time_s,particle_steps,simulated_time_s,"
+           "end_reason,u_f_max,F_R1_peak,F_R2_peak,runup_R1_max\n"
+           "mono-d10-a35-baffle,current,quick,abc,1,1,1,\"a, b\",3.5,200,100,0.3\n"
+           "mono-d10-a35-free,current,quick,abc,1,1,1,x,4,,,\n"
+           "mono-d8-a35-free,current,quick,abc,1,1,1,x,4,,,\n";
+    // Baffle: F_R1 differences +0.1 and 0 -> band 2 sqrt(0.005) = 0.1414; free: u_f 0.03 -> 0.06.
+    auto rung = [](const char* name, json::Object effect) {
+        return json::Object{{"name", name},
+                            {"ladder", "realisation"},
+                            {"status", "done"},
+                            {"effect_vs_base", std::move(effect)}};
+    };
+    json::write_file(
+        (trade / "mono-d10-a35-baffle.json").string(),
+        json::Object{
+            {"case", "mono-d10-a35-baffle"},
+            {"rungs",
+             json::Array{
+                 rung("seed2", {{"F_R1_peak", 0.1}}),
+                 rung("seed3", {{"F_R1_peak", 0.0}, {"F_R2_peak", nullptr}}),
+                 json::Object{{"name", "E5GPa"}, {"ladder", "young"}, {"status", "done"}}}}});
+    json::write_file((trade / "mono-d10-a35-free.json").string(),
+                     json::Object{{"case", "mono-d10-a35-free"},
+                                  {"rungs", json::Array{rung("seed2", {{"u_f_max", 0.03}})}}});
+    const exp::Bands bands = exp::realisation_bands(trade.string());
+    ASSERT_EQ(bands.at("baffle").size(), 1u);  // a null difference is no measurement
+    EXPECT_NEAR(bands.at("baffle").at("F_R1_peak").band, 2 * std::sqrt(0.005), 1e-12);
+    EXPECT_EQ(bands.at("baffle").at("F_R1_peak").rungs.size(), 2u);
+    EXPECT_NEAR(bands.at("free").at("u_f_max").band, 0.06, 1e-12);
+
+    // Seed 2: F_R1 +10 % (within 14.1 %), run-up the same, F_R2 +30 % (no band: not judged), u_f
+    // of the baffle run +1 % (no baffle band for u_f: not judged); the free's u_f +10 % (outside
+    // 6 %). mono-d8-a35-free has no result.
+    fake_quick_result(
+        mine, "mono-d10-a35-baffle", 2,
+        {{"F_R1_peak", 220}, {"F_R2_peak", 130}, {"runup_R1_max", 0.3}, {"u_f_max", 3.535}});
+    fake_quick_result(mine, "mono-d10-a35-free", 2, {{"u_f_max", 4.4}});
+    exp::CompareRequest q;
+    q.results_dir = mine.string();
+    q.reference_out = ref.string();
+    q.tradeoff_dir = trade.string();
+    q.seed = 2;
+    const exp::Comparison c = exp::compare_with_reference(q);
+    EXPECT_EQ(c.cases, 2);
+    EXPECT_EQ(c.cases_missing, 1);
+    EXPECT_EQ(c.same, 1);
+    EXPECT_EQ(c.within, 1);
+    EXPECT_EQ(c.outside, 1);
+    EXPECT_EQ(c.not_judged, 2);
+    const size_t out = c.text.find("outside the band:\n");
+    ASSERT_NE(out, std::string::npos) << c.text;
+    const std::string line = c.text.substr(out + 18);
+    EXPECT_EQ(line.rfind("  mono-d10-a35-free ", 0), 0u) << c.text;
+    EXPECT_NE(line.find(" u_f_max "), std::string::npos) << c.text;
+    EXPECT_NE(line.find("+10.0 % (band 6.0 %)"), std::string::npos) << c.text;
+
+    // The same results read as the profile's own seed are not current: nothing is compared.
+    q.seed = 0;
+    const exp::Comparison none = exp::compare_with_reference(q);
+    EXPECT_EQ(none.cases, 0);
+    EXPECT_NE(none.text.find("--seed"), std::string::npos) << none.text;
+
+    q.reference_out = (d / "nowhere").string();
+    const std::string m = test::message_of([&] { exp::compare_with_reference(q); });
+    EXPECT_NE(m.find("is not a reference folder"), std::string::npos) << m;
+}
 
 TEST(Reference, CommittedReferenceIsCurrent) {
     const fs::path dir = fs::path(BB_SOURCE_DIR) / "reports" / "reference";
