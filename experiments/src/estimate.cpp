@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "flume.hpp"
+#include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/json.hpp"
 #include "paper.hpp"
@@ -105,14 +106,73 @@ void read_trade_study(std::vector<Measurements::Run>& out) {
     }
 }
 
+// "mono-d7-a45-baffle" -> "mono-d7": the size distribution, which sets the rate per
+// particle-step through the particle count and the contact count per particle.
+std::string size_group(const std::string& case_name) {
+    const size_t a = case_name.rfind("-a");
+    return a == std::string::npos ? case_name : case_name.substr(0, a);
+}
+
+// The current cases of the committed reference study (cases.csv), at its stamp's fidelity. Its
+// runs were one thread each unless the file has a threads column. A missing or unreadable folder
+// adds nothing: estimates then come from elsewhere.
+void read_reference(const std::string& dir, std::vector<Measurements::Run>& out) {
+    std::error_code ec;
+    const fs::path stamp = fs::path(dir) / "stamp.json", table = fs::path(dir) / "cases.csv";
+    if (dir.empty() || !fs::exists(stamp, ec) || !fs::exists(table, ec)) return;
+    std::string fid;
+    csv::Table t;
+    Fidelity f;
+    try {
+        fid = json::parse_file(stamp.string()).at("depends_on").at("fidelity").string();
+        f = load_fidelity(fid);
+        t = csv::read_file(table.string());
+    } catch (const UserError&) {
+        return;
+    }
+    std::map<std::string, const Case*> cases;
+    for (const auto& c : all_cases()) cases[c.name] = &c;
+    for (size_t i = 0; i < t.size(); ++i) {
+        const auto c = cases.find(t.field(i, "case"));
+        if (c == cases.end() || t.field(i, "state") != "current") continue;
+        Measurements::Run r;
+        r.case_name = c->first;
+        r.variant = c->second->variant;
+        r.group = size_group(r.case_name);
+        r.profile = fid;
+        r.from_reference = true;
+        r.source = "the reference study (" + fid + ")";
+        const double ps = t.number_or(i, "particle_steps", 0),
+                     wall = t.number_or(i, "wall_time_s", 0);
+        if (!(ps > 0) || !(wall > 0)) continue;
+        r.rate = ps / wall;
+        // T counts a branched run's shared approach, as for results here.
+        r.particle_steps = ps + (t.has_column("approach_particle_steps")
+                                     ? t.number_or(i, "approach_particle_steps", 0)
+                                     : 0.0);
+        r.threads = t.has_column("threads") ? t.number_or(i, "threads", 1) : 1;
+        r.dt = f.time_step();
+        r.particles = static_cast<double>(particle_count(*c->second, f));
+        r.young = paper::kParticleYoung * f.young_factor();
+        r.skin = f.run_skin_diameters();
+        r.periods = f.periods;
+        out.push_back(r);
+    }
+}
+
 std::string thread_note(double threads) {
     const int t = static_cast<int>(std::lround(threads));
     return std::to_string(t) + (t == 1 ? " thread" : " threads");
 }
 }  // namespace
 
-Measurements::Measurements(const std::string& results_dir) {
+std::string default_reference_study_dir() {
+    return (fs::path(BB_SOURCE_DIR) / "reports" / "reference").string();
+}
+
+Measurements::Measurements(const std::string& results_dir, const std::string& reference_dir) {
     read_results(results_dir, runs_);
+    read_reference(reference_dir, runs_);
     read_trade_study(runs_);
 }
 
@@ -121,41 +181,55 @@ Rate Measurements::rate(const Case& c, const Fidelity& f, int threads) const {
     // A rate per particle-step depends on the stiffness (through Δt, how far particles move
     // between rebuilds) and the skin, not on the width (which sets how many particles there are).
     auto same_profile = [&](const Run& r) {
-        if (r.from_results) return r.profile == f.name && close_to(r.young, E);
+        if (r.from_results || r.from_reference) return r.profile == f.name && close_to(r.young, E);
         return r.profile == f.name ||
                (close_to(r.young, E) && close_to(r.skin, f.run_skin_diameters()));
     };
-    // Results here first (this machine), then the trade study; the case's own runs first.
-    for (const bool from_results : {true, false})
-        for (const bool own_case : {true, false}) {
-            std::vector<const Run*> pick;
-            for (const auto& r : runs_)
-                if (r.from_results == from_results && (!own_case || r.case_name == c.name) &&
-                    r.rate > 0 && same_profile(r))
-                    pick.push_back(&r);
-            if (pick.empty()) continue;
-            std::vector<double> rates, th;
-            for (const Run* r : pick) {
-                rates.push_back(r->rate);
-                th.push_back(r->threads);
-            }
-            const double measured_threads = median(th);
-            const double job_threads = threads > 0 ? threads : available_cores();
-            Rate out;
-            out.per_s = median(rates) * std::min(1.0, job_threads / measured_threads);
-            char b[96];
-            std::snprintf(b, sizeof b, "%.3g particle-steps/s", out.per_s);
-            const std::string what =
-                pick.size() == 1 ? pick[0]->source
-                : from_results   ? "the median of " + std::to_string(pick.size()) + " results at " +
-                                     f.name + " in this folder"
-                               : "the median of " + std::to_string(pick.size()) +
-                                     " trade-study rungs with " + f.name + "'s stiffness and skin";
-            out.source = std::string(b) + " from " + what + ", " + thread_note(measured_threads);
-            if (job_threads < measured_threads)
-                out.source += ", scaled to " + thread_note(job_threads);
-            return out;
+    enum class From { results, reference, trade };
+    auto from = [](const Run& r) {
+        return r.from_results ? From::results : r.from_reference ? From::reference : From::trade;
+    };
+    const std::string group = size_group(c.name);
+    // Results here first (this machine, the case's own runs first), then the reference study's
+    // runs of the case's size distribution, then the trade study (the case's own rungs first).
+    struct Tier {
+        From from;
+        bool own_case, own_group;
+    };
+    for (const Tier tier : {Tier{From::results, true, false}, Tier{From::results, false, false},
+                            Tier{From::reference, false, true}, Tier{From::trade, true, false},
+                            Tier{From::trade, false, false}}) {
+        const bool from_results = tier.from == From::results;
+        std::vector<const Run*> pick;
+        for (const auto& r : runs_)
+            if (from(r) == tier.from && (!tier.own_case || r.case_name == c.name) &&
+                (!tier.own_group || r.group == group) && r.rate > 0 && same_profile(r))
+                pick.push_back(&r);
+        if (pick.empty()) continue;
+        std::vector<double> rates, th;
+        for (const Run* r : pick) {
+            rates.push_back(r->rate);
+            th.push_back(r->threads);
         }
+        const double measured_threads = median(th);
+        const double job_threads = threads > 0 ? threads : available_cores();
+        Rate out;
+        out.per_s = median(rates) * std::min(1.0, job_threads / measured_threads);
+        char b[96];
+        std::snprintf(b, sizeof b, "%.3g particle-steps/s", out.per_s);
+        const std::string what =
+            tier.from == From::reference
+                ? "the median of the reference study's " + std::to_string(pick.size()) +
+                      " run(s) of " + group + " at " + f.name
+            : pick.size() == 1 ? pick[0]->source
+            : from_results     ? "the median of " + std::to_string(pick.size()) + " results at " +
+                                 f.name + " in this folder"
+                           : "the median of " + std::to_string(pick.size()) +
+                                 " trade-study rungs with " + f.name + "'s stiffness and skin";
+        out.source = std::string(b) + " from " + what + ", " + thread_note(measured_threads);
+        if (job_threads < measured_threads) out.source += ", scaled to " + thread_note(job_threads);
+        return out;
+    }
     Rate out;
     char b[160];
     std::snprintf(b, sizeof b,
@@ -176,19 +250,37 @@ double Measurements::run_time(const Case& c, const Fidelity& f, std::string& sou
             source = r.source;
             return std::min(T(r), f.max_time);
         }
-    for (const bool own_case : {true, false}) {
-        std::vector<double> ts;
-        std::string names;
+    auto trade_runs = [&](bool own_case, std::vector<double>& ts, std::string& names) {
         for (const auto& r : runs_)
-            if (!r.from_results && r.particles > 0 && r.dt > 0 &&
+            if (!r.from_results && !r.from_reference && r.particles > 0 && r.dt > 0 &&
                 (own_case ? r.case_name == c.name : r.variant == c.variant)) {
                 ts.push_back(T(r));
                 if (names.find(r.case_name) == std::string::npos)
                     names += (names.empty() ? "" : ", ") + r.case_name;
             }
-        if (ts.empty()) continue;
-        source = "median of " + std::to_string(ts.size()) + " trade-study runs of " + names;
-        return std::min(median(ts), f.max_time);
+    };
+    {
+        std::vector<double> ts;
+        std::string names;
+        trade_runs(true, ts, names);
+        if (!ts.empty()) {
+            source = "median of " + std::to_string(ts.size()) + " trade-study runs of " + names;
+            return std::min(median(ts), f.max_time);
+        }
+    }
+    for (const auto& r : runs_)
+        if (r.from_reference && r.case_name == c.name && r.particles > 0 && r.dt > 0) {
+            source = "the reference study's run of it at " + r.profile;
+            return std::min(T(r), f.max_time);
+        }
+    {
+        std::vector<double> ts;
+        std::string names;
+        trade_runs(false, ts, names);
+        if (!ts.empty()) {
+            source = "median of " + std::to_string(ts.size()) + " trade-study runs of " + names;
+            return std::min(median(ts), f.max_time);
+        }
     }
     source = "the horizon, an upper bound: no " + c.variant + " case measured";
     return f.max_time;

@@ -44,19 +44,28 @@ struct Estimate {
     double wall_s = 0;
 };
 
+// The committed study of reports/reference/ (its cases.csv and stamp.json).
+std::string default_reference_study_dir();
+
 // The measurements estimates are made from: the results files in a results folder (this
-// machine's runs) and the committed trade study (experiments/tradeoff/<case>.json).
+// machine's runs), the committed reference study (reports/reference/cases.csv: every case of a
+// whole study at one profile, with its wall time and particle-steps) and the committed trade
+// study (experiments/tradeoff/<case>.json).
 class Measurements {
   public:
-    explicit Measurements(const std::string& results_dir);
+    explicit Measurements(const std::string& results_dir,
+                          const std::string& reference_dir = default_reference_study_dir());
     // Particle-steps/s of one job of `threads` threads (0: all cores): the median of this
-    // folder's results at the profile, else the trade study's rung of the profile (or of a rung
-    // with its stiffness and skin), preferring the case's own; else kAssumedRate. A job
+    // folder's results at the profile (the case's own first); else the median of the reference
+    // study's runs of the case's size distribution at the profile (ten runs: a run the machine
+    // paused or crowded does not move it); else the trade study's rung of the profile (or of a
+    // rung with its stiffness and skin), preferring the case's own; else kAssumedRate. A job
     // with fewer threads than the measurement is slowed in proportion; more are not credited.
     Rate rate(const Case& c, const Fidelity& f, int threads) const;
     // T of the case: its own results file here (any fidelity), else the trade study's runs of
-    // the case, else of cases of its variant (baffle, free); else the horizon (an upper bound).
-    // Never above the horizon; the horizon when the early stop is off.
+    // the case, else the reference study's run of it, else the trade study's runs of its
+    // variant (baffle, free); else the horizon (an upper bound). Never above the horizon; the
+    // horizon when the early stop is off.
     double run_time(const Case& c, const Fidelity& f, std::string& source) const;
 
     struct Run {  // one measured run
@@ -64,6 +73,8 @@ class Measurements {
         std::string profile;  // fidelity name (trade study: the rung's name when it is a profile)
         std::string source;   // "results/mono-d10-a35-free.h5", "trade study rung 'quick' of ..."
         bool from_results = false;
+        bool from_reference = false;  // the committed reference study
+        std::string group;            // the size distribution: "mono-d7", "bi-psd3"
         double particle_steps = 0, dt = 0, particles = 0, rate = 0, threads = 1;
         double young = 0, skin = 0;  // Pa; smallest-particle diameters (0: unknown)
         int periods = 0;

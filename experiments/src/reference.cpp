@@ -95,7 +95,9 @@ CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::strin
     const auto cols = compared_metrics(ref_dir);
     CasesTable t;
     std::string& csv = t.csv;
-    csv = "case,state,fidelity,git_revision,wall_time_s,particle_steps,simulated_time_s,end_reason";
+    csv =
+        "case,state,fidelity,git_revision,wall_time_s,particle_steps,threads,"
+        "approach_particle_steps,simulated_time_s,end_reason";
     for (const auto* m : cols) csv += "," + m->name;
     csv += "\n";
     for (const Case& c : all_cases()) {
@@ -108,7 +110,7 @@ CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::strin
                          : results::state_name(o.state));
         if (!current) {
             ++t.missing;
-            csv += std::string(6 + cols.size(), ',') + "\n";
+            csv += std::string(8 + cols.size(), ',') + "\n";
             continue;
         }
         ++t.current;
@@ -126,6 +128,8 @@ CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::strin
                                           csv_field(rev),
                                           num(o.file->attr("wall_time"), "%.1f"),
                                           num(o.file->attr("particle_steps"), "%.4g"),
+                                          num(o.file->attr("threads"), "%.0f"),
+                                          num(o.file->attr("approach_particle_steps"), "%.4g"),
                                           num(o.file->attr("simulated_time"), "%.4f"),
                                           csv_field(s("end_reason"))};
         for (const auto* m : cols) cells.push_back(num(o.file->metric(m->name)));

@@ -16,6 +16,7 @@
 #include "estimate.hpp"
 #include "fidelity.hpp"
 #include "flume.hpp"
+#include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/h5.hpp"
 #include "run.hpp"
@@ -216,7 +217,7 @@ TEST(Estimates, ParticleStepsAndWallTimeFollowTheMeasuredRun) {
 // own rung (quick on 10 mm at 35 deg with baffles: 852,489,595 particle-steps in 144.5 s).
 TEST(Estimates, TheTradeStudysRungOfTheProfileIsTheRate) {
     const fs::path dir = scratch_dir("checks_trade_rate");
-    const Measurements m(dir.string());
+    const Measurements m(dir.string(), "");  // without the reference study
     const Case& c = find_case("mono-d10-a35-baffle");
     const Rate r = m.rate(c, load_fidelity("quick"), 1);
     // The committed quick rung: 841,633,138 particle-steps in 410.262556947 s (a contended
@@ -230,6 +231,37 @@ TEST(Estimates, TheTradeStudysRungOfTheProfileIsTheRate) {
     EXPECT_GT(T, 2.0);
     EXPECT_LT(T, 4.0);
     EXPECT_TRUE(has(source, "trade-study runs of mono-d10-a35-baffle")) << source;
+    fs::remove_all(dir);
+}
+
+// Issue 13: with no result here, the committed reference study (a whole study at quick) gives
+// the rate, the median of its runs of the case's size distribution, and the case's own T.
+TEST(Estimates, TheReferenceStudysRunsOfTheSizeDistributionAreTheRate) {
+    const fs::path dir = scratch_dir("checks_reference_rate");
+    const std::string ref = exp::default_reference_study_dir();
+    const csv::Table t = csv::read_file(ref + "/cases.csv");
+    std::vector<double> rates;
+    double ps = 0;
+    for (size_t i = 0; i < t.size(); ++i) {
+        const std::string& n = t.field(i, "case");
+        if (n.rfind("mono-d16-a", 0) != 0 || t.field(i, "state") != "current") continue;
+        rates.push_back(t.number(i, "particle_steps") / t.number(i, "wall_time_s"));
+        if (n == "mono-d16-a35-free") ps = t.number(i, "particle_steps");
+    }
+    ASSERT_EQ(rates.size(), 10u) << "the committed reference has all ten 16 mm runs";
+    std::sort(rates.begin(), rates.end());
+    const Measurements m(dir.string());
+    const Case& c = find_case("mono-d16-a35-free");
+    const Fidelity quick = load_fidelity("quick");
+    const Rate r = m.rate(c, quick, 1);
+    EXPECT_NEAR(r.per_s, 0.5 * (rates[4] + rates[5]), 1e-6 * r.per_s);
+    EXPECT_TRUE(has(r.source, "reference study's 10 run(s) of mono-d16 at quick")) << r.source;
+    std::string source;
+    const double T = m.run_time(c, quick, source);
+    EXPECT_NEAR(T, ps * quick.time_step() / double(particle_count(c, quick)), 1e-9 * T);
+    EXPECT_TRUE(has(source, "reference study's run of it")) << source;
+    // Another profile is not measured there: the trade study answers.
+    EXPECT_TRUE(has(m.rate(c, load_fidelity("paper"), 1).source, "trade")) << "paper";
     fs::remove_all(dir);
 }
 
