@@ -12,6 +12,7 @@
 #include "io/error.hpp"
 #include "io/json.hpp"
 #include "model.hpp"
+#include "psi_normalisation.hpp"
 #include "reference_tables.hpp"
 #include "report_internal.hpp"
 #include "summary_stats.hpp"
@@ -259,6 +260,7 @@ json::Value diff_json(const Inputs& in, const Outcome& res) {
                         {"conditions", conditions_json(in.conditions)},
                         {"force_convergence", convergence_json(in.convergence)},
                         {"why_we_differ", why_differ_json(in.why)},
+                        {"psi_normalisation", psi_json(psi_by_size(in.cases))},
                         {"rows", rows},
                         {"tradeoff", tradeoff_json(in.trade)}};
 }

@@ -2,6 +2,7 @@
 #include <cctype>
 #include <sstream>
 
+#include "psi_normalisation.hpp"
 #include "report_internal.hpp"
 #include "summary_stats.hpp"
 
@@ -343,6 +344,7 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
     md << "\n## A force that converges\n\n" << convergence_markdown(in.convergence);
     md << "\n## Why we differ (10 mm at 35°)\n\n" << why_differ_markdown(in.why);
     md_fit(in.fit, md);
+    md << "\n### Ψ by normalisation\n\n" << psi_markdown(psi_by_size(in.cases));
     md << "\n## Plots\n\n";
     if (!plots.message.empty()) md << plots.message << "\n";
     for (const auto& p : plots.plots) {
@@ -380,6 +382,8 @@ std::string render_html(const Options& opt, const Inputs& in, const Outcome& res
       << convergence_html(in.convergence);
     h << "<h2 id=\"why-we-differ\">Why we differ (10 mm at 35°)</h2>\n" << why_differ_html(in.why);
     html_fit(in.fit, h);
+    h << "<h3 id=\"psi-normalisation\">Ψ by normalisation</h3>\n"
+      << psi_html(psi_by_size(in.cases));
     html_plots(plots, res, plots_dir, h);
     html_groups(res, h);
     h << "<h2>Supported claim metrics</h2>\n<ul>";

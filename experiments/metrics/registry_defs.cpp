@@ -662,6 +662,27 @@ double alpha_dyn(const PairView& p) {
     return (p.b("F_R1_peak") / paper::kFlumeWidth) / (rho * u * u * h);
 }
 
+// psi_e_plane, psi_m_plane: the slit flux over the free twin's flux through the same slab in
+// the baffle case's jet window: the fraction of what would have passed that plane without
+// baffles that passes the slits. Not the paper's stated normalisation (rho_f u_f^n h_f of the
+// free flow's maxima, which occur at different times); for information, beside psi_e and psi_m.
+double psi_plane(const PairView& p, const char* flux) {
+    if (!p.baffle() || !p.free()) return kNaN;
+    const CaseView& b = *p.baffle();
+    const double t0 = b.metric("t_front_at_M1"), t1 = b.metric("t_runup_peak");
+    const double out = b.metric(std::string("flux_") + flux + "_out_mean");
+    const CaseView& f = *p.free();
+    const auto& t = f.s("t");
+    const auto& q = f.s(std::string("flux/") + flux + "_out");
+    double s = 0, n = 0;
+    for (size_t i = 0; i < t.size() && i < q.size(); ++i)
+        if (t[i] >= t0 && t[i] <= t1 && std::isfinite(q[i])) {
+            s += q[i];
+            n += 1;
+        }
+    return n > 0 && s > 0 ? out / (s / n) : kNaN;
+}
+
 std::vector<Metric> pair_metrics() {
     std::vector<Def> d;
     d.emplace_back("alpha_dyn_R1", "-", "pair ratio",
@@ -720,6 +741,25 @@ std::vector<Metric> pair_metrics() {
             const double u = p.f("u_f_max"), q = 0.5 * rho_f(p) * u * u * u * p.f("h_f_max");
             return positive(q) ? p.b("flux_energy_out_mean") / q : kNaN;
         });
+    // The same slit fluxes over the free twin's flux through the same slab in the same window:
+    // the fraction of what would have passed that plane without baffles that passes the slits.
+    // Not the paper's stated normalisation (rho_f u_f^n h_f of the free flow's maxima), which
+    // the maxima of u_f and h_f at different times make larger than any flux the free twin
+    // carries; for information, beside psi_e and psi_m.
+    d.emplace_back("psi_m_plane", "-", "pair ratio",
+                   "the time-mean R1 slit momentum flux of the baffle case over the free twin's "
+                   "time-mean momentum flux through the same slab, both over the baffle case's "
+                   "jet window [t_front_at_M1, t_runup_peak] (for information: psi_m is "
+                   "normalised by the free flow's maxima)")
+        .reads({"flux_momentum_out_mean (baffle)", "t_front_at_M1 (baffle)",
+                "t_runup_peak (baffle)", "series:flux/momentum_out (free)", "series:t (free)"})
+        .of([](const PairView& p) { return psi_plane(p, "momentum"); });
+    d.emplace_back("psi_e_plane", "-", "pair ratio",
+                   "as psi_m_plane for the kinetic-energy fluxes (for information: psi_e is "
+                   "normalised by the free flow's maxima)")
+        .reads({"flux_energy_out_mean (baffle)", "t_front_at_M1 (baffle)", "t_runup_peak (baffle)",
+                "series:flux/energy_out (free)", "series:t (free)"})
+        .of([](const PairView& p) { return psi_plane(p, "energy"); });
     std::vector<Metric> out;
     for (auto& x : d) out.push_back(std::move(x.m));
     return out;

@@ -289,6 +289,34 @@ TEST(Registry, PairMetricsUseTheFreeTwinsMaximaAndMaximumDensity) {
     EXPECT_FALSE(metrics::value("no_such_metric", b.name, lookup));
 }
 
+// psi_e_plane, psi_m_plane: the baffle case's slit flux over the free twin's flux through the
+// same slab, in the baffle case's jet window.
+TEST(Registry, PlaneRatiosDivideBySameSlabFluxOfTheFreeTwinInTheJetWindow) {
+    const exp::Case& b = exp::find_case("mono-d10-a35-baffle");
+    const exp::Case& f = exp::find_case("mono-d10-a35-free");
+    const metrics::Series none;
+    const metrics::MemoryCase baffle(b, none, {},
+                                     {{"t_front_at_M1", 0.5},
+                                      {"t_runup_peak", 1.0},
+                                      {"flux_energy_out_mean", 150.0},
+                                      {"flux_momentum_out_mean", 24.0}});
+    // The window [0.5, 1.0] holds the samples at 0.5, 0.75 and 1.0: energy 400, 600, 800 (mean
+    // 600), momentum 40, 60, 80 (mean 60), the others outside it.
+    const metrics::Series fs = {{"t", {0, 0.25, 0.5, 0.75, 1.0, 1.25}},
+                                {"flux/energy_out", {0, 100, 400, 600, 800, 5000}},
+                                {"flux/momentum_out", {0, 10, 40, 60, 80, 500}}};
+    const metrics::MemoryCase free(f, fs, {});
+    const metrics::CaseLookup lookup = [&](const std::string& n) -> const metrics::CaseView* {
+        return n == b.name ? &baffle : n == f.name ? &free : nullptr;
+    };
+    EXPECT_DOUBLE_EQ(metrics::value("psi_e_plane", b.name, lookup).value_or(kNaN), 150.0 / 600);
+    EXPECT_DOUBLE_EQ(metrics::value("psi_m_plane", b.name, lookup).value_or(kNaN), 24.0 / 60);
+    const metrics::CaseLookup only_baffle = [&](const std::string& n) -> const metrics::CaseView* {
+        return n == b.name ? &baffle : nullptr;
+    };
+    EXPECT_FALSE(metrics::value("psi_e_plane", b.name, only_baffle));
+}
+
 TEST(Registry, EveryMetricIsDocumentedAndEveryReadIsKnown) {
     for (const auto& mt : metrics::all()) {
         EXPECT_FALSE(mt.doc.empty()) << mt.name;

@@ -117,9 +117,9 @@ TEST(Report, SummaryCountsAndRunConditions) {
     // The top-level layout of diff.json (reports/README.md), and nothing else.
     std::vector<std::string> keys;
     for (const auto& [k, v] : f.diff.object()) keys.push_back(k);
-    const std::vector<std::string> layout = {"conditions",   "force_convergence", "rows",
-                                             "summary",      "summary_stats",     "tradeoff",
-                                             "why_we_differ"};
+    const std::vector<std::string> layout = {
+        "conditions",    "force_convergence", "psi_normalisation", "rows", "summary",
+        "summary_stats", "tradeoff",          "why_we_differ"};
     EXPECT_EQ(keys, layout);
     EXPECT_EQ(f.diff.at("tradeoff").at("source").string(), "none");
 
