@@ -382,9 +382,12 @@ Comparison compare_with_reference(const CompareRequest& r) {
                   "not judged (no band measured for the metric, or a zero reference)\n",
                   c.same, c.within, c.outside, c.not_judged);
     t += b;
+    // The committed folder as the source tree names it (no machine's path in a printed report).
+    const std::string src = std::string(BB_SOURCE_DIR) + "/";
+    const std::string shown = tdir.rfind(src, 0) == 0 ? tdir.substr(src.size()) : tdir;
     t += "  band: twice the RMS relative seed-to-seed difference of the committed trade study's "
          "realisation rungs (" +
-         tdir + ")";
+         shown + ")";
     if (bands.empty()) {
         t += ": none found, nothing can be judged";
     } else {
