@@ -132,11 +132,16 @@ void apply_rule(ConvergenceCase& c, const std::vector<ConvergenceCase>& all) {
                       std::string(c.why_not_judged.empty() ? "" : " (some intervals not judged)");
 }
 
+// A case the rule can judge: its 5 GPa and 50 GPa rungs are done. Another case of the table (a
+// single stiffness, the base of a width or seed ladder) is shown but does not decide the pick.
+bool has_ladder(const ConvergenceCase& c) { return rung_at(c, kHard) && rung_at(c, kSoft); }
+
 // The reading that asks the bound at the pick and at every longer interval: the largest of the
-// cases' settled intervals, when every case has one.
+// judged cases' settled intervals, when every one has one.
 void add_settled_reading(Convergence& out) {
     std::vector<std::string> each;
     for (const auto& c : out.cases) {
+        if (!has_ladder(c)) continue;
         if (!c.settled_ms) return;
         out.settled_ms = std::max(out.settled_ms.value_or(0.0), *c.settled_ms);
         each.push_back(c.case_name + " " + ms_text(*c.settled_ms));
@@ -163,15 +168,17 @@ Convergence force_convergence(const TradeSet& set) {
         out.pick_note = "no trade study of a baffle case with done stiffness rungs";
         return out;
     }
+    std::vector<std::string> names, unladdered;
+    for (const auto& c : out.cases) (has_ladder(c) ? names : unladdered).push_back(c.case_name);
     for (double ms : convergence_intervals_ms()) {
-        bool all = true;
-        for (const auto& c : out.cases) all = all && c.meets.at(ms).value_or(false);
+        bool all = !names.empty();
+        for (const auto& c : out.cases)
+            if (has_ladder(c)) all = all && c.meets.at(ms).value_or(false);
         if (!all) continue;
         out.pick_ms = ms;
-        std::vector<std::string> names;
-        for (const auto& c : out.cases) names.push_back(c.case_name);
         out.pick_note = ms_text(ms) + ": the smallest interval meeting the rule on every case " +
-                        "of the table (" + join(names) + ")";
+                        "of the table with 5 and 50 GPa rungs (" + join(names) + ")";
+        if (!unladdered.empty()) out.pick_note += "; without them, not judged: " + join(unladdered);
         // experiments/CHOICES.md names the cases the rule is measured on.
         std::vector<std::string> missing;
         for (const char* k : kRuleCases)

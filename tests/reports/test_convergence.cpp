@@ -116,6 +116,29 @@ TEST(Convergence, WithoutTheStiffRungsNothingIsPicked) {
     EXPECT_EQ(c.pick_note.rfind("none: not judged on any case", 0), 0u);
 }
 
+// A baffle case with one stiffness (the base of its width and seed rungs) is shown, not judged,
+// and does not stop the pick over the cases with a 5 -> 50 GPa ladder.
+TEST(Convergence, ACaseWithoutTheLadderDoesNotDecideThePick) {
+    const auto root = bbtest::fresh_dir("convergence_unladdered");
+    write_fixture(root / "results");
+    bbtest::write_trade_file(root / "results", "mono-d16-a35-baffle",
+                             {{"E50MPa", "young", "", 5e7, 1, peaks({1, 2, 3, 4, 5}), {}},
+                              {"W3-E50MPa", "width", "E50MPa", 5e7, 3, {}, {}}});
+    const auto c = bb::report::force_convergence(
+        bb::report::find_tradeoffs((root / "results").string(), (root / "none").string()));
+    ASSERT_EQ(c.cases.size(), 3u);
+    ASSERT_TRUE(c.pick_ms);
+    EXPECT_EQ(*c.pick_ms, 5);
+    EXPECT_EQ(c.settled_ms, 5.0);
+    EXPECT_NE(c.pick_note.find("without them, not judged: mono-d16-a35-baffle"), std::string::npos)
+        << c.pick_note;
+    for (const auto& k : c.cases) {
+        if (k.case_name == "mono-d16-a35-baffle") {
+            EXPECT_EQ(k.pick_note, "not judged: the 5 GPa or 50 GPa rung is not done");
+        }
+    }
+}
+
 TEST(Convergence, TheSectionAndDiffJson) {
     const auto root = bbtest::fresh_dir("convergence_report");
     const auto ref = bbtest::make_reference(root);
