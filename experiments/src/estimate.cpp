@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "flume.hpp"
 #include "io/csv.hpp"
@@ -250,7 +251,10 @@ double Measurements::run_time(const Case& c, const Fidelity& f, std::string& sou
             source = r.source;
             return std::min(T(r), f.max_time);
         }
-    auto trade_runs = [&](bool own_case, std::vector<double>& ts, std::string& names) {
+    // The median T of the trade study's runs of this case (own_case) or of its variant.
+    auto trade_median = [&](bool own_case) -> std::optional<double> {
+        std::vector<double> ts;
+        std::string names;
         for (const auto& r : runs_)
             if (!r.from_results && !r.from_reference && r.particles > 0 && r.dt > 0 &&
                 (own_case ? r.case_name == c.name : r.variant == c.variant)) {
@@ -258,30 +262,17 @@ double Measurements::run_time(const Case& c, const Fidelity& f, std::string& sou
                 if (names.find(r.case_name) == std::string::npos)
                     names += (names.empty() ? "" : ", ") + r.case_name;
             }
+        if (ts.empty()) return std::nullopt;
+        source = "median of " + std::to_string(ts.size()) + " trade-study runs of " + names;
+        return std::min(median(ts), f.max_time);
     };
-    {
-        std::vector<double> ts;
-        std::string names;
-        trade_runs(true, ts, names);
-        if (!ts.empty()) {
-            source = "median of " + std::to_string(ts.size()) + " trade-study runs of " + names;
-            return std::min(median(ts), f.max_time);
-        }
-    }
+    if (const auto t = trade_median(true)) return *t;
     for (const auto& r : runs_)
         if (r.from_reference && r.case_name == c.name && r.particles > 0 && r.dt > 0) {
             source = "the reference study's run of it at " + r.profile;
             return std::min(T(r), f.max_time);
         }
-    {
-        std::vector<double> ts;
-        std::string names;
-        trade_runs(false, ts, names);
-        if (!ts.empty()) {
-            source = "median of " + std::to_string(ts.size()) + " trade-study runs of " + names;
-            return std::min(median(ts), f.max_time);
-        }
-    }
+    if (const auto t = trade_median(false)) return *t;
     source = "the horizon, an upper bound: no " + c.variant + " case measured";
     return f.max_time;
 }
