@@ -201,9 +201,18 @@ const TradeRung* first_of_ladder(const TradeStudy* s, const std::string& ladder)
 }
 
 std::vector<DifferColumn> columns_of(const std::vector<const TradeStudy*>& studies) {
-    std::vector<DifferColumn> cols = {
-        {"stiffness", "stiffness", "the paper's stiffness against the profile's (young rungs)"},
-        {"width", "width", "the paper's width against one period (width rung)"}};
+    std::vector<DifferColumn> cols;
+    // With a done paper rung, the paper's whole set-up is measured at once (its stiffness, time
+    // step and width against the profile's result).
+    if (std::any_of(studies.begin(), studies.end(), [](const TradeStudy* s) {
+            const TradeRung* p = s ? s->rung("paper") : nullptr;
+            return p && p->done();
+        }))
+        cols.push_back({"paper", "paper",
+                        "the paper rung (the paper's stiffness, time step and width) over ours"});
+    cols.push_back(
+        {"stiffness", "stiffness", "the paper's stiffness against the profile's (young rungs)"});
+    cols.push_back({"width", "width", "the paper's width against one period (width rung)"});
     for (const TradeStudy* s : studies) {
         if (!s) continue;
         for (const auto& r : s->rungs)
@@ -224,7 +233,18 @@ void add_effects(DifferRow& row, const TradeStudy* study, const Profile& p,
                                    : "not measured (no realisation rung with " + row.metric + ")";
     for (const auto& c : cols) {
         DifferEffect e;
-        if (c.kind == "stiffness") {
+        if (c.kind == "paper") {
+            const TradeRung* pr = study ? study->rung("paper") : nullptr;
+            const auto v = value_of(pr && pr->done() ? pr : nullptr, row.metric);
+            if (v && row.ours && *row.ours != 0) {
+                e.value = *v / *row.ours - 1;
+                e.note = "paper rung over ours (" + row.ours_source + ")";
+            } else {
+                e.verdict = verdict::kNotMeasured;
+                e.note = !pr || !pr->done() ? "the paper rung of this case is not done"
+                                            : "no " + row.metric + " in the paper rung";
+            }
+        } else if (c.kind == "stiffness") {
             e = stiffness_effect(study, p, row.metric);
         } else if (c.kind == "width" && p.paper_width.value_or(false)) {
             e.verdict = verdict::kNotApplicable;
@@ -250,10 +270,15 @@ void judge_row(DifferRow& row) {
     }
     const double o = *row.offset, s = row.scatter.value_or(0.0);
     const double b = std::max(s, row.band.value_or(0.0));
+    // At paper fidelity: the paper rung's value when it ran, else the stiffness and width
+    // effects applied to ours.
     double fid = 1 + o;
+    const auto paper = row.effects.find("paper");
+    const bool measured = paper != row.effects.end() && paper->second.value;
+    if (measured) fid *= 1 + *paper->second.value;
     for (auto& [name, e] : row.effects) {
         if (!e.value) continue;
-        if (name == "stiffness" || name == "width") fid *= 1 + *e.value;
+        if (!measured && (name == "stiffness" || name == "width")) fid *= 1 + *e.value;
         e.verdict = effect_verdict(o, *e.value, s, b);
         if (e.verdict == verdict::kExplains) row.explained_by.push_back(name);
         if (e.verdict == verdict::kPartly) row.partly_explained_by.push_back(name);

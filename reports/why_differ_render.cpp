@@ -18,7 +18,9 @@ const char* kRule =
     "(beyond the scatter), and the offset it leaves, (1 + o)(1 + e) − 1, is within ±b; it partly "
     "explains o when its sign is opposite, |e| > s, and it leaves a smaller offset outside ±b. "
     "Effects are measured on this case at the trade study's settings and assumed to carry over as "
-    "factors. 'at paper fidelity' is o with the stiffness and width effects applied. Marks: ● "
+    "factors. 'at paper fidelity' is the paper rung's offset where that rung ran (its column: the "
+    "paper's stiffness, time step and width at once), else o with the stiffness and width effects "
+    "applied. Marks: ● "
     "explains, ◐ partly explains, ○ does not, · within the scatter.";
 
 std::string mark(const std::string& v) {

@@ -131,4 +131,35 @@ TEST(WhyDiffer, OffsetsEffectsAndVerdictsOfTheCalibrationCase) {
     EXPECT_NE(html.find("<td title=\"E50GPa over E50MPa\">+50.0 % ◐</td>"), std::string::npos);
 }
 
+// With a done paper rung the paper's whole set-up is one column, and "at paper fidelity" is that
+// rung's offset: F_R1 220 N over ours 160 N = +37.5 %, leaving 220 / 213.8 - 1 = +2.9 %, inside
+// the 10 % band: explains.
+TEST(WhyDiffer, ADonePaperRungIsTheWholeSetUpAtOnce) {
+    const auto root = bbtest::fresh_dir("why_differ_paper");
+    const auto ref = bbtest::make_reference(root);
+    const auto res = root / "results";
+    bbtest::fs::create_directories(res);
+    bbtest::write_trade_file(res, "mono-d10-a35-baffle",
+                             {{"paper", "reference", "", 5e10, 3, {{"F_R1_peak", 220}}, {}},
+                              {"E50GPa", "young", "paper", 5e10, 1, {{"F_R1_peak", 300}}, {}},
+                              {"E50MPa", "young", "E50GPa", 5e7, 1, {{"F_R1_peak", 200}}, {}},
+                              {"quick", "profile", "E50GPa", 5e7, 1, {{"F_R1_peak", 160}}, {}},
+                              {"seed2", "realisation", "E50MPa", 5e7, 1, {}, {{"F_R1_peak", 0.05}}},
+                              {"W3", "width", "E50MPa", 5e7, 3, {}, {{"F_R1_peak", 0.10}}}});
+    const auto out = bbtest::run_report(root, ref, false);
+    const auto diff = bb::json::parse_file(out.diff_json);
+    const auto& w = diff.at("why_we_differ");
+    ASSERT_EQ(w.at("columns").array().size(), 3u);  // paper, stiffness, width
+    EXPECT_EQ(w.at("columns").array()[0].at("name").string(), "paper");
+    const auto& f1 = row(w, "F_R1_peak");
+    EXPECT_NEAR(f1.at("effects").at("paper").at("value").number(), 220.0 / 160 - 1, 1e-12);
+    EXPECT_EQ(f1.at("effects").at("paper").at("verdict").string(), v::kExplains);
+    EXPECT_NEAR(f1.at("at_paper_fidelity").number(), 220 / 213.80 - 1, 1e-9);
+    EXPECT_EQ(f1.at("verdict").string().rfind("explained by paper", 0), 0u)
+        << f1.at("verdict").string();
+    // A metric the paper rung does not give: not measured, and the factors apply as before.
+    const auto& h1 = row(w, "runup_R1_max");
+    EXPECT_EQ(h1.at("effects").at("paper").at("verdict").string(), v::kNotMeasured);
+}
+
 }  // namespace
