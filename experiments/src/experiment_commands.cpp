@@ -239,6 +239,7 @@ void add_reference(CLI::App& app) {
     cmd->add_flag("--check", *check, "check the reference folder against the code; write nothing");
     auto compare = std::make_shared<bool>(false);
     auto seed = std::make_shared<int>(0);
+    auto compare_json = std::make_shared<std::string>();
     cmd->add_flag("--compare", *compare,
                   "compare the current results of --results with the reference folder (--out); "
                   "write nothing")
@@ -247,16 +248,22 @@ void add_reference(CLI::App& app) {
                     "with --compare: the packing seed the results were run with (run/sweep "
                     "--seed), to compare another realisation")
         ->check(CLI::PositiveNumber);
-    cmd->callback([r, check, compare, seed]() {
+    cmd->add_option("--json", *compare_json,
+                    "with --compare: also write the comparison, metric by metric, as JSON to this "
+                    "file");
+    cmd->callback([r, check, compare, seed, compare_json]() {
         if (*compare) {
             CompareRequest q;
             q.results_dir = r->results_dir;
             q.reference_out = r->out_dir;
             q.seed = *seed;
-            std::cout << compare_with_reference(q).text;
+            const Comparison c = compare_with_reference(q);
+            std::cout << c.text;
+            if (!compare_json->empty()) json::write_file(*compare_json, c.json);
             return;
         }
-        if (*seed > 0) throw UserError("--seed goes with --compare");
+        if (*seed > 0 || !compare_json->empty())
+            throw UserError("--seed and --json go with --compare");
         if (!*check) {
             std::cout << ship_reference(*r) << "\n";
             return;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "catalog.hpp"
@@ -21,6 +23,8 @@ namespace bb::exp {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -71,6 +75,15 @@ std::string num(double v, const char* f = "%.6g") {
     char b[64];
     std::snprintf(b, sizeof b, f, v);
     return b;
+}
+
+// A cases.csv cell as a number (empty or not a number: none).
+std::optional<double> text_number(const std::string& t) {
+    if (t.empty()) return std::nullopt;
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (end == t.c_str() || *end != '\0') return std::nullopt;
+    return v;
 }
 
 void write_text(const fs::path& p, const std::string& text) {
@@ -306,6 +319,21 @@ Comparison compare_with_reference(const CompareRequest& r) {
     Comparison c;
     std::string per_case, outside_lines;
     char b[512];
+    json::Array records;
+    auto record = [&](const std::string& name, const std::string& m, const std::string& a_s,
+                      const std::string& b_s, double d, double band, const char* verdict) {
+        auto num_or_null = [](const std::string& t) -> json::Value {
+            const auto v = text_number(t);
+            return v ? json::Value(*v) : json::Value(nullptr);
+        };
+        records.push_back(json::Object{{"case", name},
+                                       {"metric", m},
+                                       {"reference", num_or_null(a_s)},
+                                       {"ours", num_or_null(b_s)},
+                                       {"difference", d},  // NaN is written as null
+                                       {"band", band},
+                                       {"verdict", verdict}});
+    };
     for (size_t i = 0; i < ref.size(); ++i) {
         if (ref.field(i, "state") != "current") continue;
         const std::string name = ref.field(i, "case");
@@ -326,16 +354,20 @@ Comparison compare_with_reference(const CompareRequest& r) {
             if (a_s.empty() && b_s.empty()) continue;
             if (a_s == b_s) {
                 ++same;
+                record(name, m, a_s, b_s, 0.0, kNaN, "same");
                 continue;
             }
             const auto band = vb.find(m);
+            const double bw = band == vb.end() ? kNaN : band->second.band;
             if (a_s.empty() || b_s.empty() || band == vb.end()) {
                 ++nj;
+                record(name, m, a_s, b_s, kNaN, bw, "not judged");
                 continue;
             }
             const double a = ref.number(i, m), v = mine.number(j, m);
             if (a == 0) {
                 ++nj;
+                record(name, m, a_s, b_s, kNaN, bw, "not judged");
                 continue;
             }
             const double d = (v - a) / std::fabs(a);
@@ -343,7 +375,9 @@ Comparison compare_with_reference(const CompareRequest& r) {
                 worst = std::fabs(d);
                 worst_m = m;
             }
-            if (std::fabs(d) <= band->second.band) {
+            const bool in = std::fabs(d) <= band->second.band;
+            record(name, m, a_s, b_s, d, bw, in ? "within" : "outside");
+            if (in) {
                 ++within;
             } else {
                 ++outside;
@@ -368,6 +402,19 @@ Comparison compare_with_reference(const CompareRequest& r) {
         per_case += "\n";
     }
 
+    c.json = json::Object{
+        {"results", r.results_dir},
+        {"reference", r.reference_out},
+        {"fidelity", fidelity},
+        {"seed", r.seed},
+        {"counts", json::Object{{"cases", c.cases},
+                                {"cases_missing", c.cases_missing},
+                                {"same", c.same},
+                                {"within", c.within},
+                                {"outside", c.outside},
+                                {"not_judged", c.not_judged}}},
+        {"metrics", records},
+    };
     std::string& t = c.text;
     t = "results '" + r.results_dir + "'" +
         (r.seed > 0 ? " (packing seed " + std::to_string(r.seed) + ")" : std::string()) +

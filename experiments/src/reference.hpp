@@ -66,6 +66,10 @@ struct Comparison {
     int cases_missing = 0;  // current in the reference, not in the results
     int same = 0, within = 0, outside = 0, not_judged = 0;
     std::string text;  // the printed report: summary, per-case lines, the metrics outside
+    // The same, machine-readable: {results, reference, fidelity, seed, counts: {cases,
+    // cases_missing, same, within, outside, not_judged}, metrics: [{case, metric, reference,
+    // ours, difference, band, verdict}]} (verdict: same | within | outside | not judged).
+    json::Value json;
 };
 
 Comparison compare_with_reference(const CompareRequest& r);

@@ -124,6 +124,20 @@ TEST(Reference, CompareJudgesEachMetricAgainstTheRealisationBand) {
     EXPECT_NE(line.find(" u_f_max "), std::string::npos) << c.text;
     EXPECT_NE(line.find("+10.0 % (band 6.0 %)"), std::string::npos) << c.text;
 
+    // The same, machine-readable: one record per metric with its verdict.
+    EXPECT_EQ(c.json.at("counts").at("outside").number(), 1);
+    int outside = 0;
+    for (const auto& rec : c.json.at("metrics").array())
+        if (rec.at("verdict").string() == "outside") {
+            ++outside;
+            EXPECT_EQ(rec.at("case").string(), "mono-d10-a35-free");
+            EXPECT_EQ(rec.at("metric").string(), "u_f_max");
+            EXPECT_NEAR(rec.at("difference").number(), 0.1, 1e-12);
+            EXPECT_NEAR(rec.at("band").number(), 0.06, 1e-12);
+        }
+    EXPECT_EQ(outside, 1);
+    EXPECT_EQ(c.json.at("metrics").array().size(), 5u);  // 1 same, 1 within, 1 outside, 2 not
+
     // The same results read as the profile's own seed are not current: nothing is compared.
     q.seed = 0;
     const exp::Comparison none = exp::compare_with_reference(q);
