@@ -1,12 +1,12 @@
 // Ψe and Ψm per size under the two normalisations (psi_normalisation.hpp).
 #include "psi_normalisation.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "paper.hpp"
+#include "summary_stats.hpp"
 
 namespace bb::report {
 
@@ -41,10 +41,7 @@ std::optional<double> median_ratio(const std::vector<PsiSizeRow>& rows, A a, B b
         const std::optional<double> num = a(x), den = b(x);
         if (num && den && *den > 0) r.push_back(*num / *den);
     }
-    if (r.empty()) return std::nullopt;
-    std::sort(r.begin(), r.end());
-    const size_t n = r.size();
-    return n % 2 ? r[n / 2] : 0.5 * (r[n / 2 - 1] + r[n / 2]);
+    return quantile(std::move(r), 0.5);
 }
 
 }  // namespace

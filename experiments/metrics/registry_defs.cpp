@@ -532,21 +532,30 @@ std::vector<Metric> force_metrics() {
 
 // Slit flux statistics over the jet phase (front at M1 until the R1 run-up peak): with `in`,
 // the time-mean slit flux over the time-mean M1 flux; without, the time mean of `out`.
+// The sum and count of the finite samples of y at times t in [t0, t1].
+struct WindowSum {
+    double sum = 0, n = 0;
+    double mean() const { return n > 0 ? sum / n : kNaN; }
+};
+WindowSum window_sum(const std::vector<double>& t, const std::vector<double>& y, double t0,
+                     double t1) {
+    WindowSum w;
+    for (size_t i = 0; i < t.size() && i < y.size(); ++i)
+        if (t[i] >= t0 && t[i] <= t1 && std::isfinite(y[i])) {
+            w.sum += y[i];
+            w.n += 1;
+        }
+    return w;
+}
+
 double psi_window(const CaseView& v, const char* in, const char* out, bool mean) {
     const double t0 = v.metric("t_front_at_M1"), t1 = v.metric("t_runup_peak");
     if (!std::isfinite(t0) || argmax(v.s("runup/R1")) <= 0) return kNaN;
     const auto& t = v.s("t");
-    const auto& fo = v.s(std::string("flux/") + out);
-    const auto& fi = v.s(std::string("flux/") + (in ? in : out));
-    double si = 0, so = 0, n = 0;
-    for (size_t i = 0; i < t.size() && i < fo.size() && i < fi.size(); ++i)
-        if (t[i] >= t0 && t[i] <= t1) {
-            n += 1;
-            si += fi[i];
-            so += fo[i];
-        }
-    if (mean) return n > 0 ? so / n : kNaN;
-    return si > 0 ? so / si : kNaN;
+    const WindowSum so = window_sum(t, v.s(std::string("flux/") + out), t0, t1);
+    if (mean) return so.mean();
+    const WindowSum si = window_sum(t, v.s(std::string("flux/") + in), t0, t1);
+    return si.sum > 0 ? so.sum / si.sum : kNaN;
 }
 
 std::vector<Metric> jet_metrics() {
@@ -672,15 +681,8 @@ double psi_plane(const PairView& p, const char* flux) {
     const double t0 = b.metric("t_front_at_M1"), t1 = b.metric("t_runup_peak");
     const double out = b.metric(std::string("flux_") + flux + "_out_mean");
     const CaseView& f = *p.free();
-    const auto& t = f.s("t");
-    const auto& q = f.s(std::string("flux/") + flux + "_out");
-    double s = 0, n = 0;
-    for (size_t i = 0; i < t.size() && i < q.size(); ++i)
-        if (t[i] >= t0 && t[i] <= t1 && std::isfinite(q[i])) {
-            s += q[i];
-            n += 1;
-        }
-    return n > 0 && s > 0 ? out / (s / n) : kNaN;
+    const WindowSum q = window_sum(f.s("t"), f.s(std::string("flux/") + flux + "_out"), t0, t1);
+    return q.sum > 0 ? out / q.mean() : kNaN;
 }
 
 std::vector<Metric> pair_metrics() {

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <optional>
 #include <sstream>
 
 #include "catalog.hpp"
@@ -75,15 +74,6 @@ std::string num(double v, const char* f = "%.6g") {
     char b[64];
     std::snprintf(b, sizeof b, f, v);
     return b;
-}
-
-// A cases.csv cell as a number (empty or not a number: none).
-std::optional<double> text_number(const std::string& t) {
-    if (t.empty()) return std::nullopt;
-    char* end = nullptr;
-    const double v = std::strtod(t.c_str(), &end);
-    if (end == t.c_str() || *end != '\0') return std::nullopt;
-    return v;
 }
 
 void write_text(const fs::path& p, const std::string& text) {
@@ -320,17 +310,14 @@ Comparison compare_with_reference(const CompareRequest& r) {
     std::string per_case, outside_lines;
     char b[512];
     json::Array records;
-    auto record = [&](const std::string& name, const std::string& m, const std::string& a_s,
-                      const std::string& b_s, double d, double band, const char* verdict) {
-        auto num_or_null = [](const std::string& t) -> json::Value {
-            const auto v = text_number(t);
-            return v ? json::Value(*v) : json::Value(nullptr);
-        };
+    // One metric's verdict; the values as the tables hold them (an empty cell: NaN, written null).
+    auto record = [&](const std::string& name, const std::string& m, size_t i, size_t j, double d,
+                      double band, const char* verdict) {
         records.push_back(json::Object{{"case", name},
                                        {"metric", m},
-                                       {"reference", num_or_null(a_s)},
-                                       {"ours", num_or_null(b_s)},
-                                       {"difference", d},  // NaN is written as null
+                                       {"reference", ref.number_or(i, m, kNaN)},
+                                       {"ours", mine.number_or(j, m, kNaN)},
+                                       {"difference", d},
                                        {"band", band},
                                        {"verdict", verdict}});
     };
@@ -354,20 +341,20 @@ Comparison compare_with_reference(const CompareRequest& r) {
             if (a_s.empty() && b_s.empty()) continue;
             if (a_s == b_s) {
                 ++same;
-                record(name, m, a_s, b_s, 0.0, kNaN, "same");
+                record(name, m, i, j, 0.0, kNaN, "same");
                 continue;
             }
             const auto band = vb.find(m);
             const double bw = band == vb.end() ? kNaN : band->second.band;
             if (a_s.empty() || b_s.empty() || band == vb.end()) {
                 ++nj;
-                record(name, m, a_s, b_s, kNaN, bw, "not judged");
+                record(name, m, i, j, kNaN, bw, "not judged");
                 continue;
             }
             const double a = ref.number(i, m), v = mine.number(j, m);
             if (a == 0) {
                 ++nj;
-                record(name, m, a_s, b_s, kNaN, bw, "not judged");
+                record(name, m, i, j, kNaN, bw, "not judged");
                 continue;
             }
             const double d = (v - a) / std::fabs(a);
@@ -376,7 +363,7 @@ Comparison compare_with_reference(const CompareRequest& r) {
                 worst_m = m;
             }
             const bool in = std::fabs(d) <= band->second.band;
-            record(name, m, a_s, b_s, d, bw, in ? "within" : "outside");
+            record(name, m, i, j, d, bw, in ? "within" : "outside");
             if (in) {
                 ++within;
             } else {
