@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace bb::metrics {
 
@@ -25,6 +27,16 @@ void IntervalMeans::advance_to(double t1) {
     const size_t k1 = static_cast<size_t>(std::floor(t1 / w_));
     for (auto& v : impulse_)
         if (v.size() <= k1) v.resize(k1 + 1, 0.0);
+}
+
+void IntervalMeans::set_impulses(std::vector<std::vector<double>> impulse) {
+    if (impulse.size() != channels_)
+        throw std::invalid_argument("IntervalMeans: " + std::to_string(impulse.size()) +
+                                    " channels, expected " + std::to_string(channels_));
+    for (const auto& v : impulse)
+        if (v.size() != impulse.front().size())
+            throw std::invalid_argument("IntervalMeans: channels of different lengths");
+    impulse_ = std::move(impulse);
 }
 
 size_t IntervalMeans::completed(double t) const {

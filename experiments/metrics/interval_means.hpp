@@ -24,6 +24,11 @@ class IntervalMeans {
     std::vector<double> ends(double t) const;
     // The mean of the last `n` completed bins of a channel (fewer at the start; 0 before any).
     double recent(size_t channel, double t, size_t n) const;
+    // The accumulated impulse per channel and bin, for a run's checkpoint; set_impulses() of
+    // them continues exactly where they were taken (std::invalid_argument if the channel count
+    // or the bin counts differ).
+    const std::vector<std::vector<double>>& impulses() const { return impulse_; }
+    void set_impulses(std::vector<std::vector<double>> impulse);
 
   private:
     size_t completed(double t) const;

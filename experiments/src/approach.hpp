@@ -51,6 +51,13 @@ std::string approach_path(const std::string& out_dir, const Case& c);
 // particles; both run unshared. Returns the reason when not.
 std::optional<std::string> why_not_shared(const Fidelity& f, double snapshot_interval);
 
+// An approach as bytes (bytes.hpp), the layout of the approach file and of a run checkpoint's
+// record of the approach it continues (checkpoint.hpp).
+class ByteWriter;
+class ByteReader;
+void put_approach(ByteWriter& w, const Approach& a);
+Approach get_approach(ByteReader& r);  // a bb::UserError when the bytes are not one
+
 // Atomic (temporary file, then rename): a killed free run leaves no partial approach.
 void write_approach(const std::string& path, const Approach& a);
 // The approach at `path` if it is there, complete and of this pair key; otherwise nothing, with

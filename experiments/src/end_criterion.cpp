@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "bytes.hpp"
+
 namespace bb::exp {
 
 std::optional<std::string> EndCriterion::observe(const Sample& s) {
@@ -30,6 +32,30 @@ std::optional<std::string> EndCriterion::observe(const Sample& s) {
     }
     if (!(s.ek < kEkOfPeak * ek_max_)) return std::nullopt;
     return "peaks passed (no new force or run-up maximum for 0.5 s) and E_k < 1 % of its peak";
+}
+
+std::string EndCriterion::save_state() const {
+    ByteWriter w;
+    w.pod(ek_max_);
+    w.pod(best_);
+    w.pod(best_t_);
+    w.pod(static_cast<uint8_t>(seen_));
+    std::vector<double> ed;
+    for (const auto& [t, e] : ed_) ed.insert(ed.end(), {t, e});
+    w.doubles(ed);
+    return w.bytes;
+}
+
+void EndCriterion::restore_state(const std::string& bytes) {
+    ByteReader r(bytes);
+    ek_max_ = r.pod<double>();
+    best_ = r.pod<std::array<double, 4>>();
+    best_t_ = r.pod<std::array<double, 4>>();
+    seen_ = r.pod<uint8_t>() != 0;
+    const std::vector<double> ed = r.doubles();
+    if (ed.size() % 2 != 0 || !r.at_end()) throw UserError("corrupt end-criterion state");
+    ed_.clear();
+    for (size_t k = 0; k < ed.size(); k += 2) ed_.emplace_back(ed[k], ed[k + 1]);
 }
 
 }  // namespace bb::exp

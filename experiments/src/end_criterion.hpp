@@ -35,6 +35,10 @@ class EndCriterion {
         : baffles_(baffles), ledger_(ledger), e0_(e0) {}
     // Feeds one sample (the first at t = 0); the reason to stop, or nothing.
     std::optional<std::string> observe(const Sample& s);
+    // What it has seen, as bytes (a run's checkpoint, checkpoint.hpp); restore_state() of them
+    // continues exactly where save_state() was (a bb::UserError if they are not such bytes).
+    std::string save_state() const;
+    void restore_state(const std::string& bytes);
 
   private:
     bool baffles_, ledger_;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
+#include "bytes.hpp"
 #include "paper.hpp"
 
 namespace bb::exp {
@@ -162,6 +164,35 @@ void Probes::adopt(const Approach& a) {
     }
     ek_max_ = a.ek_max;
     max_closure_ = a.max_closure;
+}
+
+std::string Probes::save_state() const {
+    ByteWriter w;
+    w.named(s_);
+    w.pod(ek_max_);
+    w.pod(max_closure_);
+    for (const metrics::IntervalMeans* m : {&mean_, &fine_}) {
+        w.pod(static_cast<uint64_t>(m->impulses().size()));
+        for (const auto& v : m->impulses()) w.doubles(v);
+    }
+    return w.bytes;
+}
+
+void Probes::restore_state(const std::string& bytes) {
+    ByteReader r(bytes);
+    s_ = r.named();
+    ek_max_ = r.pod<double>();
+    max_closure_ = r.pod<double>();
+    for (metrics::IntervalMeans* m : {&mean_, &fine_}) {
+        std::vector<std::vector<double>> impulse(r.length(8));
+        for (auto& v : impulse) v = r.doubles();
+        try {
+            m->set_impulses(std::move(impulse));
+        } catch (const std::invalid_argument& e) {
+            throw UserError(std::string("probe state: ") + e.what());
+        }
+    }
+    if (!r.at_end()) throw UserError("probe state: bytes after its end");
 }
 
 std::array<double, 4> Probes::watched() const {

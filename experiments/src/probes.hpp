@@ -29,6 +29,11 @@ class Probes {
     // to the save, the rows' samples until then (zero: nothing had reached them) and the
     // interval means' zero bins, exactly as this run's own probes would have recorded them.
     void adopt(const Approach& a);
+    // Everything the probes have recorded and accumulated, as bytes (a run's checkpoint,
+    // checkpoint.hpp); restore_state() continues exactly where save_state() was. Bytes that are
+    // not such a state are a bb::UserError.
+    std::string save_state() const;
+    void restore_state(const std::string& bytes);
     // The fine base interval of the stored row totals (s).
     static constexpr double kFineInterval = 1e-4;
     metrics::Series& series() { return s_; }

@@ -60,6 +60,11 @@ std::vector<std::string> run_command_line(const std::string& case_name, const Ru
             std::snprintf(b, sizeof b, "%.17g", v);
             args.insert(args.end(), {flag, b});
         }
+    if (o.checkpoint_interval != RunOptions{}.checkpoint_interval) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.17g", o.checkpoint_interval / 60);
+        args.insert(args.end(), {"--checkpoint-every", b});
+    }
     for (const auto& c : o.choices) args.insert(args.end(), {"--choice", c});
     return args;
 }

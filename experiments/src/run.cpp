@@ -20,6 +20,7 @@
 #include "hash.hpp"
 #include "io/error.hpp"
 #include "probes.hpp"
+#include "resume.hpp"
 #include "scene.hpp"
 #include "tradeoff.hpp"
 #include "validate.hpp"
@@ -170,6 +171,61 @@ struct Sharing {
     double packing_time = 0;
 };
 
+// This run's checkpoints (resume.hpp).
+struct Checkpoints {
+    std::string path, key, revision;  // path "": none are written
+    double interval = 0;              // wall-clock seconds from one to the next
+    double halt_at = 0;  // tests: save one at the first sample at or after this time, then stop
+    int resumes = 0;     // how often this run was resumed so far
+    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+};
+constexpr const char* kHalted = "halted after a checkpoint (tests)";
+
+// An approach's record without its engine state, series and samples: what a branched run
+// needs to the end (its cost and time) and no more.
+Approach record_of(const Approach& a) {
+    Approach r;
+    r.key = a.key;
+    r.revision = a.revision;
+    r.t_branch = a.t_branch;
+    r.ek_max = a.ek_max;
+    r.max_closure = a.max_closure;
+    r.wall_time = a.wall_time;
+    r.particle_steps = a.particle_steps;
+    r.time_force = a.time_force;
+    r.time_neighbour = a.time_neighbour;
+    r.time_integrate = a.time_integrate;
+    r.rebuilds = a.rebuilds;
+    return r;
+}
+
+// After a sample: a checkpoint once `interval` of wall clock has passed since the last one (or,
+// in tests, once halt_at is reached). True when the run is to stop here (tests).
+bool maybe_checkpoint(Checkpoints& ck, const FlumeScene& scene, const Probes& probes,
+                      const EndCriterion& end, const Sharing& sh) {
+    if (ck.path.empty()) return false;
+    const engine::Simulation& sim = *scene.sim;
+    const bool halt = ck.halt_at > 0 && sim.time() >= ck.halt_at - 0.5 * sim.dt();
+    if (!halt && seconds_since(ck.last) < ck.interval) return false;
+    RunCheckpoint k;
+    k.key = ck.key;
+    k.revision = ck.revision;
+    k.t = sim.time();
+    k.wall = seconds_since(sh.wall0);
+    k.packing_time = sh.packing_time;
+    k.resumes = ck.resumes;
+    k.gate_released = scene.gate < 0;
+    k.engine_state = sim.save_state();
+    k.probes_state = probes.save_state();
+    k.end_state = end.save_state();
+    k.approach_pending = !sh.save_path.empty();
+    k.approach_samples = sh.samples;
+    if (sh.from) k.branched_from = record_of(*sh.from);
+    write_checkpoint(ck.path, k);
+    ck.last = std::chrono::steady_clock::now();
+    return halt;
+}
+
 // The largest x + r of any particle (the front, saltating particles included).
 double front_reach(const engine::Simulation& sim) {
     const auto& P = sim.particles();
@@ -231,11 +287,13 @@ EndCriterion::Sample end_sample(const FlumeScene& scene, const Probes& probes) {
 // end criterion (end_criterion.hpp). Returns why it stopped.
 std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fidelity& f,
                       const RunOptions& opt, long long every, Progress& progress, RunRecord& rec,
-                      Sharing& share) {
+                      Sharing& share, Checkpoints& ck, const RunCheckpoint* resumed) {
     engine::Simulation& sim = *scene.sim;
     const double dt = sim.dt();
     EndCriterion end(c.baffles(), scene.ledger, scene.e0);
-    if (share.from) {
+    if (resumed) {
+        end.restore_state(resumed->end_state);  // the first sample is in the probes' series
+    } else if (share.from) {
         replay(end, *share.from);  // checked not to stop before the save (stops_before_save)
     } else {
         probes.sample();
@@ -264,6 +322,7 @@ std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fi
         maybe_save_approach(share, scene, probes, es);
         if (f.early_stop && why) return *why;
         progress.tick(sim, f.max_time);
+        if (maybe_checkpoint(ck, scene, probes, end, share)) return kHalted;
     }
     return "max_time reached";
 }
@@ -271,7 +330,7 @@ std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fi
 // The run's attributes (RESULTS_FORMAT.md, "Root attributes").
 void record_run(const FlumeScene& scene, const Probes& probes, const Packing& pk, const Fidelity& f,
                 const RunOptions& opt, long long every, double wall, double packing_time,
-                const Approach* from, RunRecord& rec) {
+                const Approach* from, int resumes, RunRecord& rec) {
     const engine::Simulation& sim = *scene.sim;
     // A branched run's counters continue the approach's: the run's own are the difference.
     engine::RunStats st = sim.stats();
@@ -289,6 +348,7 @@ void record_run(const FlumeScene& scene, const Probes& probes, const Packing& pk
                                     fmt::format("{:.4f}", from->t_branch) + " s by " +
                                     from->revision;
     }
+    a["resumes"] = resumes;
     a["E_0"] = scene.e0;
     a["dt"] = sim.dt();
     a["dt_over_rayleigh"] = scene.dt_over_rayleigh;
@@ -356,6 +416,54 @@ std::optional<Approach> find_approach(const Case& c, const Fidelity& f, const Ru
     }
     return a;
 }
+// This run's checkpoints, and the checkpoint it continues when there is one of it.
+std::optional<RunCheckpoint> find_checkpoint(const Case& c, const Fidelity& f,
+                                             const RunOptions& opt, Checkpoints& ck) {
+    if (opt.checkpoint_interval <= 0) return std::nullopt;
+    if (opt.snapshot_interval > 0) {
+        if (opt.verbose) std::printf("  no checkpoints: snapshots are taken\n");
+        return std::nullopt;
+    }
+    ck.path = resume_path(opt.out_dir, c);
+    ck.key = parameter_key(c, f);
+    ck.revision = git_revision();
+    ck.interval = opt.checkpoint_interval;
+    ck.halt_at = opt.halt_after_checkpoint_at;
+    std::string why;
+    std::optional<RunCheckpoint> k = read_checkpoint(ck.path, ck.key, ck.revision, why);
+    if (opt.verbose) {
+        if (k)
+            std::printf("  resuming from the checkpoint %s (t = %.3f s, %s of wall clock so far)\n",
+                        ck.path.c_str(), k->t, fmt_time(k->wall).c_str());
+        else if (!why.empty())
+            std::printf("  not resuming from %s: %s; starting from the release\n", ck.path.c_str(),
+                        why.c_str());
+    }
+    if (k) ck.resumes = k->resumes + 1;
+    return k;
+}
+
+// The scene, probes and bookkeeping moved to the checkpoint `k` of this run.
+void resume_from(const RunCheckpoint& k, const Case& c, const Fidelity& f, const RunOptions& opt,
+                 FlumeScene& scene, Probes& probes, Sharing& share) {
+    try {
+        scene.sim->restore_state(k.engine_state);
+        probes.restore_state(k.probes_state);
+    } catch (const UserError& e) {
+        throw UserError(c.name + ": the checkpoint " + resume_path(opt.out_dir, c) +
+                        " does not restore (" + e.what() +
+                        "): delete it to run the case from the release");
+    }
+    if (k.gate_released) scene.gate = -1;
+    share.wall0 -= std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(k.wall));
+    share.packing_time += k.packing_time;
+    if (k.approach_pending) {
+        share.save_path = approach_path(opt.out_dir, c);
+        share.key = pair_key(c, f);
+        share.samples = k.approach_samples;
+    }
+}
 }  // namespace
 
 std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out) {
@@ -373,18 +481,27 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     Sharing share;
     share.wall0 = wall0;
     share.packing_time = packing_time;
-    std::optional<Approach> from = find_approach(c, f, opt, share);
+    Checkpoints ck;
+    const std::optional<RunCheckpoint> resumed = find_checkpoint(c, f, opt, ck);
+    std::optional<Approach> from;
+    if (resumed)
+        from = resumed->branched_from;
+    else
+        from = find_approach(c, f, opt, share);
     FlumeScene scene = build_scene(c, f, pk, opt.threads);
-    if (from && stops_before_save(*from, c, scene, f)) {
+    if (!resumed && from && stops_before_save(*from, c, scene, f)) {
         if (opt.verbose) std::printf("  (its samples stop the run before the save: not used)\n");
         from.reset();
     }
-    if (from && !branch_scene(scene, c, f, from->engine_state))
+    if (!resumed && from && !branch_scene(scene, c, f, from->engine_state))
         throw UserError(c.name + ": the shared approach " + approach_path(opt.out_dir, c) +
                         " does not branch cleanly (the rows are within reach at its save); "
                         "delete it, or run with --no-shared-approach");
     Probes probes(c, f, scene);
-    if (from) probes.adopt(*from);
+    if (resumed)
+        resume_from(*resumed, c, f, opt, scene, probes, share);
+    else if (from)
+        probes.adopt(*from);
     share.from = from ? &*from : nullptr;
     const long long every = std::max(1LL, std::llround(f.sample_interval / scene.sim->dt()));
     if (opt.verbose)
@@ -392,24 +509,32 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
                     c.name.c_str(), pk.pos.size(), f.name.c_str(), profile_measurement(f).c_str(),
                     scene.sim->dt(), scene.dt_over_rayleigh, scene.width);
     std::fflush(stdout);  // a log being followed (tail -f, a sweep's job log) shows the start now
-    Progress progress(opt.verbose, wall0, packing_time);
+    Progress progress(opt.verbose, share.wall0, share.packing_time);
     if (from) progress.set_steps_before(from->particle_steps);
     RunRecord rec;
-    const std::string end_reason = time_loop(c, scene, probes, f, opt, every, progress, rec, share);
-    const double wall = seconds_since(wall0);
+    const std::string end_reason = time_loop(c, scene, probes, f, opt, every, progress, rec, share,
+                                             ck, resumed ? &*resumed : nullptr);
+    if (end_reason == kHalted) return {};
+    const double wall = seconds_since(share.wall0);
     if (opt.verbose)
         std::printf("%s%s: %s at t = %.3f s after %s\n", progress.tty() ? "\n" : "", c.name.c_str(),
                     end_reason.c_str(), scene.sim->time(), fmt_time(wall).c_str());
 
     probes.finish();
     rec.series = std::move(probes.series());
-    record_run(scene, probes, pk, f, opt, every, wall, packing_time, share.from, rec);
+    record_run(scene, probes, pk, f, opt, every, wall, share.packing_time, share.from, ck.resumes,
+               rec);
     rec.attrs_str["end_reason"] = end_reason;
     summarise(c, f, rec);
     std::string path = result_path(opt.out_dir, c.name);
     write_results(path, c, f, rec);
     // The approach served its one purpose; the free twin saves another when it runs again.
     if (share.from) std::filesystem::remove(approach_path(opt.out_dir, c));
+    // The run is whole: its checkpoint has nothing left to resume.
+    if (!ck.path.empty()) {
+        std::error_code ec;
+        std::filesystem::remove(ck.path, ec);
+    }
     if (record_out) *record_out = rec;
     return path;
 }

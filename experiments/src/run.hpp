@@ -33,6 +33,12 @@ struct RunOptions {
     // A free run saves its approach for its baffle twin, a baffle run starts from its twin's
     // saved approach when there is one (approach.hpp); off: both run from the release.
     bool share_approach = true;
+    // A checkpoint of the whole run every this many seconds of wall clock, from which a killed
+    // run resumes (resume.hpp); 0: none. Not with snapshots.
+    double checkpoint_interval = 600;
+    // Tests only: save a checkpoint at the first sample at or after this simulated time (s), then
+    // stop as if killed, writing no results (run_case returns ""); 0: never.
+    double halt_after_checkpoint_at = 0;
 };
 
 // Everything a run measured, before it is written.
@@ -67,7 +73,8 @@ class RunLock {
     int fd_ = -1;
 };
 
-// Runs the case and writes the results file atomically; returns its path.
+// Runs the case and writes the results file atomically; returns its path. A checkpoint of the
+// same run (resume.hpp) is continued from where it was saved.
 std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out = nullptr);
 
 // Summary peaks from the series (also used by tests on synthetic series).

@@ -97,6 +97,11 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
         ->check(finite_positive());
     cmd->add_option("--seed", o.seed, "packing seed (another realisation of the same case)")
         ->check(whole_number(1, INT32_MAX));
+    cmd->add_option_function<double>(
+           "--checkpoint-every", [&o](double minutes) { o.checkpoint_interval = 60 * minutes; },
+           "save the run's whole state every MIN minutes of wall clock into results/CASE.resume, "
+           "from which a killed run resumes (default 10; 0: never)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--out", o.out_dir, "results folder (default: results)")
         ->check(bb::cli::folder(false));
     cmd->add_option("--cache", o.cache_dir, "settled-packing cache folder (default: cache)")

@@ -1,0 +1,95 @@
+#pragma once
+// Byte buffers of this machine's layout for the caches of a results folder (the shared approach,
+// a run's checkpoint): scalars as their bytes, a string or a vector as its uint64 length and its
+// elements. A cache is read back by the program that wrote it, never exchanged.
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "io/error.hpp"
+
+namespace bb::exp {
+
+class ByteWriter {
+  public:
+    template <class T>
+    void pod(const T& v) {
+        bytes.append(reinterpret_cast<const char*>(&v), sizeof(T));
+    }
+    void str(const std::string& s) {
+        pod(static_cast<uint64_t>(s.size()));
+        bytes.append(s);
+    }
+    void doubles(const std::vector<double>& v) {
+        pod(static_cast<uint64_t>(v.size()));
+        bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+    }
+    // Named series (a probe's): their count, then each name and its values.
+    void named(const std::map<std::string, std::vector<double>>& m) {
+        pod(static_cast<uint64_t>(m.size()));
+        for (const auto& [name, v] : m) {
+            str(name);
+            doubles(v);
+        }
+    }
+    std::string bytes;
+};
+
+// Reads what ByteWriter wrote; a buffer that ends early or a length that runs past its end is a
+// bb::UserError.
+class ByteReader {
+  public:
+    explicit ByteReader(const std::string& b) : b_(b) {}
+    template <class T>
+    T pod() {
+        T v;
+        std::memcpy(&v, take(sizeof(T)), sizeof(T));
+        return v;
+    }
+    std::string str() {
+        const uint64_t n = length(1);
+        return std::string(take(n), n);
+    }
+    std::vector<double> doubles() {
+        const uint64_t n = length(sizeof(double));
+        std::vector<double> v(n);
+        if (n) std::memcpy(v.data(), take(n * sizeof(double)), n * sizeof(double));
+        return v;
+    }
+    std::map<std::string, std::vector<double>> named() {
+        std::map<std::string, std::vector<double>> m;
+        const uint64_t n = length(16);
+        for (uint64_t k = 0; k < n; ++k) {
+            std::string name = str();
+            m[name] = doubles();
+        }
+        return m;
+    }
+    const char* take(size_t k) {
+        if (k > b_.size() - pos_) throw UserError("truncated");
+        const char* p = b_.data() + pos_;
+        pos_ += k;
+        return p;
+    }
+    uint64_t length(size_t min_size) {
+        const auto n = pod<uint64_t>();
+        if (n > (b_.size() - pos_) / min_size) throw UserError("a length runs past the end");
+        return n;
+    }
+    bool at_end() const { return pos_ == b_.size(); }
+
+  private:
+    const std::string& b_;
+    size_t pos_ = 0;
+};
+
+// Writes `bytes` to `path` atomically (a temporary file beside it, then a rename): a killed
+// writer leaves the previous file or none, never a partial one. `what` names the file in errors.
+void write_file_atomically(const std::string& path, const std::string& bytes,
+                           const std::string& what);
+// The whole file; false when it cannot be opened.
+bool read_whole_file(const std::string& path, std::string& bytes);
+
+}  // namespace bb::exp

@@ -1,0 +1,135 @@
+// Resuming a killed run (experiments/src/resume.hpp): a run stopped right after a checkpoint and
+// run again must give the uninterrupted run's result bit for bit — every series, every summary
+// metric, the end reason — on both sides of the shared approach (a free run killed before it
+// saved the approach still saves it; a branched baffle run keeps its approach's accounting).
+// A checkpoint of other parameters, of another revision or a partial one is never used.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "approach.hpp"
+#include "catalog.hpp"
+#include "results_file.hpp"
+#include "resume.hpp"
+#include "run.hpp"
+#include "scratch.hpp"
+
+namespace fs = std::filesystem;
+using namespace bb;
+using namespace bb::exp;
+using namespace bb::test;
+
+namespace {
+
+RunOptions smoke_options(const fs::path& out, const fs::path& cache) {
+    RunOptions o;
+    o.fidelity = "smoke";
+    o.threads = 1;
+    o.verbose = false;
+    o.out_dir = out.string();
+    o.cache_dir = cache.string();
+    o.max_time = 0.95;  // past the smoke front's impact on R1 (~0.85 s), as SharedApproach does
+    return o;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// Every series, summary metric and the end reason of two results files, bit for bit.
+void expect_same_result(const std::string& pa, const std::string& pb) {
+    const results::Opened a = results::open(pa);
+    const results::Opened b = results::open(pb);
+    ASSERT_TRUE(a.ok() && b.ok()) << pa << " / " << pb;
+    ASSERT_EQ(a.file->series_names(), b.file->series_names());
+    for (const std::string& name : a.file->series_names()) {
+        const std::vector<double>* va = a.file->series(name);
+        const std::vector<double>* vb = b.file->series(name);
+        ASSERT_TRUE(va && vb) << name;
+        EXPECT_TRUE(same_bits(*va, *vb)) << name;
+    }
+    const results::Result& ra = a.file->header();
+    const results::Result& rb = b.file->header();
+    ASSERT_EQ(ra.summary.size(), rb.summary.size());
+    for (const auto& [name, v] : ra.summary)
+        EXPECT_TRUE(same_bits({v}, {rb.summary.at(name)}))
+            << name << ": " << v << " vs " << rb.summary.at(name);
+    EXPECT_EQ(ra.strings.at("end_reason"), rb.strings.at("end_reason"));
+    for (const char* k : {"particle_steps", "max_overlap_ratio", "neighbour_rebuilds"})
+        EXPECT_EQ(ra.numbers.at(k), rb.numbers.at(k)) << k;
+    EXPECT_EQ(ra.numbers.at("resumes"), 0.0);
+    EXPECT_EQ(rb.numbers.at("resumes"), 1.0);
+}
+
+}  // namespace
+
+TEST(RunResume, AResumedRunIsBitwiseTheUninterruptedOne) {
+    const fs::path dir = scratch_dir("run_resume");
+    const fs::path cache = dir / "cache";
+    const Case& free_twin = find_case("mono-d10-a35-free");
+    const Case& baffle = find_case("mono-d10-a35-baffle");
+
+    // Uninterrupted: the free run saves the approach, the baffle run branches from it.
+    const RunOptions whole = smoke_options(dir / "whole", cache);
+    run_case(free_twin, whole);
+    run_case(baffle, whole);
+
+    // Killed: the free run before its approach save (~0.78 s), the baffle run after its impact.
+    RunOptions killed = smoke_options(dir / "killed", cache);
+    const std::string resume_free = resume_path(killed.out_dir, free_twin);
+    killed.halt_after_checkpoint_at = 0.4;
+    EXPECT_EQ(run_case(free_twin, killed), "");
+    EXPECT_TRUE(fs::exists(resume_free));
+    EXPECT_FALSE(fs::exists(result_path(killed.out_dir, free_twin.name)));
+    EXPECT_FALSE(fs::exists(approach_path(killed.out_dir, baffle)));
+    killed.halt_after_checkpoint_at = 0;
+    run_case(free_twin, killed);
+    EXPECT_FALSE(fs::exists(resume_free)) << "a whole run's checkpoint is removed";
+    ASSERT_TRUE(fs::exists(approach_path(killed.out_dir, baffle)))
+        << "the resumed free run saved no approach";
+
+    killed.halt_after_checkpoint_at = 0.9;
+    EXPECT_EQ(run_case(baffle, killed), "");
+    killed.halt_after_checkpoint_at = 0;
+    run_case(baffle, killed);
+    EXPECT_FALSE(fs::exists(resume_path(killed.out_dir, baffle)));
+
+    expect_same_result(result_path(whole.out_dir, free_twin.name),
+                       result_path(killed.out_dir, free_twin.name));
+    expect_same_result(result_path(whole.out_dir, baffle.name),
+                       result_path(killed.out_dir, baffle.name));
+    // The branched run's accounting survives the resume: its own work excludes the approach's.
+    const results::Opened b = results::open(result_path(killed.out_dir, baffle.name));
+    ASSERT_TRUE(b.ok());
+    EXPECT_EQ(b.file->header().strings.count("approach"), 1u);
+    EXPECT_GT(b.file->header().numbers.at("approach_time"), 0.5);
+    fs::remove_all(dir);
+}
+
+TEST(RunResume, ACheckpointOfOtherParametersOrRevisionOrAPartialOneIsNotUsed) {
+    const fs::path dir = scratch_dir("run_resume_stale");
+    fs::create_directories(dir);
+    const std::string path = (dir / "mono-d10-a35-free.resume").string();
+    RunCheckpoint k;
+    k.key = "case=mono-d10-a35-free probes=0 other";
+    k.revision = "abc";
+    k.engine_state = "not a state";
+    write_checkpoint(path, k);
+    std::string why;
+    EXPECT_FALSE(read_checkpoint(path, "case=mono-d10-a35-free probes=3", "abc", why));
+    EXPECT_EQ(why, "made with other parameters");
+    k.key = "case=mono-d10-a35-free probes=3";
+    write_checkpoint(path, k);
+    EXPECT_FALSE(read_checkpoint(path, k.key, "def", why));
+    EXPECT_NE(why.find("another program revision (abc"), std::string::npos) << why;
+    const auto back = read_checkpoint(path, k.key, "abc", why);
+    ASSERT_TRUE(back) << why;
+    EXPECT_EQ(back->engine_state, "not a state");
+    fs::resize_file(path, fs::file_size(path) - 3);  // a partial file is never half-read
+    EXPECT_FALSE(read_checkpoint(path, k.key, "abc", why));
+    EXPECT_NE(why.find("unreadable"), std::string::npos) << why;
+    EXPECT_FALSE(read_checkpoint((dir / "none.resume").string(), k.key, "abc", why));
+    EXPECT_EQ(why, "");
+    fs::remove_all(dir);
+}
