@@ -1,10 +1,12 @@
 #include "resume.hpp"
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
 #include "bytes.hpp"
 #include "io/error.hpp"
+#include "run.hpp"
 
 namespace bb::exp {
 
@@ -83,6 +85,18 @@ std::optional<RunCheckpoint> read_checkpoint(const std::string& path, const std:
         why = std::string("unreadable (") + e.what() + ")";
         return std::nullopt;
     }
+}
+
+std::string resume_note(const std::string& out_dir, const Case& c, const Fidelity& f) {
+    const std::string path = resume_path(out_dir, c);
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return "";
+    std::string why;
+    const auto k = read_checkpoint(path, parameter_key(c, f), git_revision(), why);
+    if (!k) return "";
+    char b[64];
+    std::snprintf(b, sizeof b, "resumes at t = %.2f s", k->t);
+    return b;
 }
 
 }  // namespace bb::exp

@@ -17,6 +17,7 @@
 
 #include "approach.hpp"
 #include "catalog.hpp"
+#include "fidelity.hpp"
 
 namespace bb::exp {
 
@@ -44,5 +45,9 @@ void write_checkpoint(const std::string& path, const RunCheckpoint& k);
 // revision; otherwise nothing, with the reason in `why` ("" when there is no file).
 std::optional<RunCheckpoint> read_checkpoint(const std::string& path, const std::string& key,
                                              const std::string& revision, std::string& why);
+
+// "resumes at t = 2.41 s" when <out_dir> holds a checkpoint this program would continue the case
+// from (same parameters, same revision); "" otherwise. For plans and lists.
+std::string resume_note(const std::string& out_dir, const Case& c, const Fidelity& f);
 
 }  // namespace bb::exp

@@ -16,6 +16,7 @@
 #include "io/error.hpp"
 #include "process.hpp"
 #include "results_file.hpp"
+#include "resume.hpp"
 #include "slurm.hpp"
 #include "tradeoff.hpp"
 #include "validate.hpp"
@@ -71,6 +72,8 @@ SweepPlan plan_sweep(const SweepOptions& o) {
             e.estimate = estimate_run(c, f, ro, m);
             check_cost(c, e.estimate, o.max_hours);
             e.status = RunLock::held_elsewhere(res) ? kElsewhere : kToRun;
+            // The estimate stays the whole run's: an upper bound for one that resumes.
+            e.resume = resume_note(ro.out_dir, c, f);
         }
         p.entries.push_back(e);
     }
@@ -122,10 +125,10 @@ std::string plan_text(const SweepPlan& p, const Fidelity& f) {
         char b[512];
         std::snprintf(b, sizeof b,
                       "  %2zu. %-22s %6ld spheres  T %4.2f s of %.3g  %9.3g particle-steps  ~%s "
-                      "(T: %s)\n",
+                      "(T: %s)%s%s\n",
                       n_run, e.c->name.c_str(), s.particles, s.run_time, s.horizon,
                       s.particle_steps + s.packing_particle_steps, human_time(s.wall_s).c_str(),
-                      s.run_time_source.c_str());
+                      s.run_time_source.c_str(), e.resume.empty() ? "" : "; ", e.resume.c_str());
         rows += b;
     }
     std::string out = "sweep: " + std::to_string(p.cases.size()) + " cases, " +

@@ -30,6 +30,7 @@ struct PlannedCase {
     Estimate estimate;
     std::string status;  // "to run", "current (skipped)", "running elsewhere", "done", "FAILED ..."
     double wall = 0;     // actual, s (0 when not run here)
+    std::string resume;  // "resumes at t = ... s" when a checkpoint of the run is there
 };
 
 struct SweepPlan {

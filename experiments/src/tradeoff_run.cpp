@@ -10,6 +10,7 @@
 #include "flume.hpp"
 #include "io/error.hpp"
 #include "process.hpp"
+#include "resume.hpp"
 #include "tradeoff.hpp"
 #include "validate.hpp"
 
@@ -66,9 +67,11 @@ void list_rungs(const Ladders& L, const TradeRequest& to, const std::vector<cons
                 rung_options(*r, *c, to.out, to.cache, to.threads, L.max_time_for(c->name));
             const Fidelity f = fidelity_for(o);
             const bool cur = result_is_current(result_path(o.out_dir, c->name), *c, f);
-            std::printf("  %-12s %-11s E %8.3g Pa  dt %9.3g s  %d period(s)  %-9s %s\n",
+            const std::string resume = cur ? "" : resume_note(o.out_dir, *c, f);
+            std::printf("  %-12s %-11s E %8.3g Pa  dt %9.3g s  %d period(s)  %-9s %s%s%s\n",
                         r->name.c_str(), r->ladder.c_str(), f.particle_young(), f.time_step(),
-                        f.periods, cur ? "current" : "to run", r->label.c_str());
+                        f.periods, cur ? "current" : "to run", r->label.c_str(),
+                        resume.empty() ? "" : " (", resume.empty() ? "" : (resume + ")").c_str());
         }
     }
 }

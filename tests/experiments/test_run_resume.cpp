@@ -83,6 +83,10 @@ TEST(RunResume, AResumedRunIsBitwiseTheUninterruptedOne) {
     EXPECT_TRUE(fs::exists(resume_free));
     EXPECT_FALSE(fs::exists(result_path(killed.out_dir, free_twin.name)));
     EXPECT_FALSE(fs::exists(approach_path(killed.out_dir, baffle)));
+    // Plans and lists say where the case will resume (the first sample at or after 0.4 s).
+    EXPECT_EQ(resume_note(killed.out_dir, free_twin, fidelity_for(killed)),
+              "resumes at t = 0.40 s");
+    EXPECT_EQ(resume_note(whole.out_dir, free_twin, fidelity_for(whole)), "");
     killed.halt_after_checkpoint_at = 0;
     run_case(free_twin, killed);
     EXPECT_FALSE(fs::exists(resume_free)) << "a whole run's checkpoint is removed";
