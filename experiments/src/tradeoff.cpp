@@ -75,9 +75,9 @@ Ladders parse_ladders(const json::Value& doc, const std::string& source) {
     L.metrics = strings(doc.at("metrics"), source + ": metrics");
     for (const auto& m : L.metrics) {
         const metrics::Metric* def = metrics::find(m);
-        if (!def || def->pair())
+        if (!def)
             throw UserError(source + ": '" + m +
-                            "' is not a case metric of the registry (bafflebench metrics)");
+                            "' is not a metric of the registry (bafflebench metrics)");
     }
     const json::Value& h = doc.at("headline_metrics");
     if (h.is_array())
@@ -193,6 +193,26 @@ struct Got {
     json::Object settings;
 };
 
+// A pair metric of rung `r` (e.g. t_runup_start: the baffle run's R1 run-up against the free
+// twin's depth): from this case's file and the twin's run of the same rung; NaN when the twin has
+// no current result of it.
+double pair_metric(const Ladders& L, const Rung& r, const Case& c, const results::File& mine,
+                   const std::string& metric, const std::string& out_root,
+                   const std::string& cache_dir) {
+    const Case& twin = find_case(c.twin());
+    const RunOptions o = rung_options(r, twin, out_root, cache_dir, 1, L.max_time_for(c.name));
+    const std::string path = result_path(o.out_dir, twin.name);
+    if (!result_is_current(path, twin, fidelity_for(o))) return kNaN;
+    const results::Opened other = results::open(path, twin.name);
+    if (!other.ok()) return kNaN;
+    const metrics::CaseLookup lookup = [&](const std::string& name) -> const metrics::CaseView* {
+        if (name == c.name) return &mine;
+        if (name == twin.name) return other.file.get();
+        return nullptr;
+    };
+    return metrics::value(metric, c.name, lookup).value_or(kNaN);
+}
+
 Got read_rung(const Ladders& L, const Rung& r, const Case& c, const std::string& out_root,
               const std::string& cache_dir) {
     Got g;
@@ -212,7 +232,10 @@ Got read_rung(const Ladders& L, const Rung& r, const Case& c, const std::string&
     if (result_is_current(path, c, f)) {
         const results::Opened opened = results::open(path, c.name);
         const results::File& file = *opened.file;
-        for (const auto& m : L.metrics) g.values[m] = file.metric(m);
+        for (const auto& m : L.metrics)
+            g.values[m] = metrics::get(m).pair()
+                              ? pair_metric(L, r, c, file, m, out_root, cache_dir)
+                              : file.metric(m);
         const double pack = file.attr("packing_time");
         g.wall = file.attr("wall_time") - (std::isfinite(pack) ? pack : 0);
         g.psteps = file.attr("particle_steps");

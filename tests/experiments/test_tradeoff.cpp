@@ -260,3 +260,47 @@ TEST(Tradeoff, CommittedMeasurementsAreOfTheProfilesAsShipped) {
         EXPECT_EQ(profile_measurement(f).rfind("measured: ", 0), 0u) << profile_measurement(f);
     }
 }
+
+TEST(Tradeoff, APairMetricReadsTheTwinsRunOfTheSameRung) {
+    const auto root = (std::filesystem::temp_directory_path() / "bb_test_tradeoff_pair").string();
+    std::filesystem::remove_all(root);
+    json::Value doc = ladder_doc(kTwoRungs);
+    doc.object_mut()["metrics"] = json::parse(R"(["F_R1_peak", "u_f_max", "runup_ratio_R1"])");
+    const Ladders L = parse_ladders(doc, "t");
+    const Case& baffle = find_case("mono-d10-a35-baffle");
+    const Case& free_twin = find_case("mono-d10-a35-free");
+    auto result = [&](const Rung& r, const Case& c, const char* metric, double v) {
+        const RunOptions o = rung_options(r, c, root, "cache", 1);
+        RunRecord rec;
+        rec.series["t"] = {0, 1e-3};
+        rec.summary[metric] = v;
+        rec.attrs_num["wall_time"] = 10;
+        rec.attrs_num["particle_steps"] = 1e9;
+        rec.attrs_str["end_reason"] = "test";
+        write_results(result_path(o.out_dir, c.name), c, fidelity_for(o), rec);
+    };
+    // B ran on both sides, C on the baffle case only.
+    result(L.rung("B"), baffle, "runup_R1_max", 0.3);
+    result(L.rung("B"), free_twin, "h_f_max", 0.05);
+    result(L.rung("C"), baffle, "runup_R1_max", 0.33);
+    const json::Value t = collect_tradeoff(L, baffle, root, "cache");
+    const auto& rungs = t.at("rungs").array();
+    ASSERT_EQ(rungs.size(), 3u);
+    // runup_R1_max of B's baffle run over h_f_max of B's free run.
+    EXPECT_NEAR(rungs[1].at("values").at("runup_ratio_R1").number(), 6.0, 1e-12);
+    EXPECT_TRUE(rungs[2].at("values").at("runup_ratio_R1").is_null())
+        << "C's twin has no run of C: no pair value";
+    std::filesystem::remove_all(root);
+}
+
+TEST(Tradeoff, AnUnknownMetricInTheLadderFileIsNamed) {
+    json::Value doc = ladder_doc(kTwoRungs);
+    doc.object_mut()["metrics"] = json::parse(R"(["F_R1_peak", "no_such_metric"])");
+    try {
+        parse_ladders(doc, "t");
+        FAIL() << "an unknown metric was accepted";
+    } catch (const UserError& e) {
+        EXPECT_NE(std::string(e.what()).find("'no_such_metric' is not a metric"), std::string::npos)
+            << e.what();
+    }
+}
