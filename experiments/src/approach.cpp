@@ -10,12 +10,13 @@
 namespace bb::exp {
 
 namespace {
-// Layout: magic, uint32 version, then the fields of write_approach in order (a string or a
+// The frame (bytes.hpp) around the fields of write_approach in order (a string or a
 // vector as its uint64 length and its bytes), then the trailer. This machine's byte layout:
 // an approach is a cache of one results folder, not an exchange format.
-constexpr char kMagic[8] = {'b', 'b', 'a', 'p', 'p', 'r', 'c', 'h'};
-constexpr char kTrailer[8] = {'b', 'b', 'a', 'p', 'e', 'n', 'd', '\0'};
-constexpr uint32_t kVersion = 1;
+constexpr Frame kFrame = {{'b', 'b', 'a', 'p', 'p', 'r', 'c', 'h'},
+                          {'b', 'b', 'a', 'p', 'e', 'n', 'd', '\0'},
+                          1,
+                          "an approach file"};
 
 }  // namespace
 
@@ -69,10 +70,9 @@ Approach get_approach(ByteReader& r) {
 
 void write_approach(const std::string& path, const Approach& a) {
     ByteWriter w;
-    w.bytes.append(kMagic, sizeof kMagic);
-    w.pod(kVersion);
+    open_frame(w, kFrame);
     put_approach(w, a);
-    w.bytes.append(kTrailer, sizeof kTrailer);
+    close_frame(w, kFrame);
     write_file_atomically(path, w.bytes, "shared approach");
 }
 
@@ -83,16 +83,13 @@ std::optional<Approach> read_approach(const std::string& path, const std::string
     if (!read_whole_file(path, bytes)) return std::nullopt;
     try {
         ByteReader r(bytes);
-        if (std::memcmp(r.take(sizeof kMagic), kMagic, sizeof kMagic) != 0)
-            throw UserError("not an approach file");
-        if (r.pod<uint32_t>() != kVersion) throw UserError("another format version");
+        open_frame(r, kFrame);
         Approach a = get_approach(r);
         if (a.key != key) {
             why = "made with other parameters";
             return std::nullopt;
         }
-        if (std::memcmp(r.take(sizeof kTrailer), kTrailer, sizeof kTrailer) != 0 || !r.at_end())
-            throw UserError("no trailer");
+        close_frame(r, kFrame);
         return a;
     } catch (const UserError& e) {
         why = std::string("unreadable (") + e.what() + ")";

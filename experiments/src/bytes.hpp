@@ -85,6 +85,21 @@ class ByteReader {
     size_t pos_ = 0;
 };
 
+// The frame of a cache file: an 8-byte magic and a uint32 format version before its fields, an
+// 8-byte trailer after them (a file cut short has none).
+struct Frame {
+    char magic[8];
+    char trailer[8];
+    uint32_t version;
+    const char* what;  // "an approach file", "a run checkpoint": named in errors
+};
+void open_frame(ByteWriter& w, const Frame& f);
+void close_frame(ByteWriter& w, const Frame& f);
+// bb::UserError "not <what>" or "another format version"; "no trailer" when the trailer is
+// not there or bytes follow it.
+void open_frame(ByteReader& r, const Frame& f);
+void close_frame(ByteReader& r, const Frame& f);
+
 // Writes `bytes` to `path` atomically (a temporary file beside it, then a rename): a killed
 // writer leaves the previous file or none, never a partial one. `what` names the file in errors.
 void write_file_atomically(const std::string& path, const std::string& bytes,

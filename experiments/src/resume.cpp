@@ -11,11 +11,12 @@
 namespace bb::exp {
 
 namespace {
-// Layout: magic, uint32 version, then the fields of write_checkpoint in order, then the trailer
-// (bytes.hpp: this machine's layout, a cache of one results folder).
-constexpr char kMagic[8] = {'b', 'b', 'r', 'e', 's', 'u', 'm', 'e'};
-constexpr char kTrailer[8] = {'b', 'b', 'r', 's', 'e', 'n', 'd', '\0'};
-constexpr uint32_t kVersion = 1;
+// The frame (bytes.hpp) around the fields of write_checkpoint in order: this machine's layout, a
+// cache of one results folder.
+constexpr Frame kFrame = {{'b', 'b', 'r', 'e', 's', 'u', 'm', 'e'},
+                          {'b', 'b', 'r', 's', 'e', 'n', 'd', '\0'},
+                          1,
+                          "a run checkpoint"};
 }  // namespace
 
 std::string resume_path(const std::string& out_dir, const Case& c) {
@@ -24,8 +25,7 @@ std::string resume_path(const std::string& out_dir, const Case& c) {
 
 void write_checkpoint(const std::string& path, const RunCheckpoint& k) {
     ByteWriter w;
-    w.bytes.append(kMagic, sizeof kMagic);
-    w.pod(kVersion);
+    open_frame(w, kFrame);
     w.str(k.key);
     w.str(k.revision);
     for (double v : {k.t, k.wall, k.packing_time}) w.pod(v);
@@ -40,7 +40,7 @@ void write_checkpoint(const std::string& path, const RunCheckpoint& k) {
     w.doubles(flat);
     w.pod(static_cast<uint8_t>(k.branched_from.has_value()));
     if (k.branched_from) put_approach(w, *k.branched_from);
-    w.bytes.append(kTrailer, sizeof kTrailer);
+    close_frame(w, kFrame);
     write_file_atomically(path, w.bytes, "run checkpoint");
 }
 
@@ -51,9 +51,7 @@ std::optional<RunCheckpoint> read_checkpoint(const std::string& path, const std:
     if (!read_whole_file(path, bytes)) return std::nullopt;
     try {
         ByteReader r(bytes);
-        if (std::memcmp(r.take(sizeof kMagic), kMagic, sizeof kMagic) != 0)
-            throw UserError("not a run checkpoint");
-        if (r.pod<uint32_t>() != kVersion) throw UserError("another format version");
+        open_frame(r, kFrame);
         RunCheckpoint k;
         k.key = r.str();
         if (k.key != key) {
@@ -78,8 +76,7 @@ std::optional<RunCheckpoint> read_checkpoint(const std::string& path, const std:
         for (size_t i = 0; i < flat.size(); i += 3)
             k.approach_samples.push_back({flat[i], flat[i + 1], flat[i + 2]});
         if (r.pod<uint8_t>() != 0) k.branched_from = get_approach(r);
-        if (std::memcmp(r.take(sizeof kTrailer), kTrailer, sizeof kTrailer) != 0 || !r.at_end())
-            throw UserError("no trailer");
+        close_frame(r, kFrame);
         return k;
     } catch (const UserError& e) {
         why = std::string("unreadable (") + e.what() + ")";

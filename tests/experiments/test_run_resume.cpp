@@ -5,7 +5,6 @@
 // A checkpoint of other parameters, of another revision or a partial one is never used.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <filesystem>
 
 #include "approach.hpp"
@@ -14,6 +13,7 @@
 #include "resume.hpp"
 #include "run.hpp"
 #include "scratch.hpp"
+#include "smoke_runs.hpp"
 
 namespace fs = std::filesystem;
 using namespace bb;
@@ -21,21 +21,6 @@ using namespace bb::exp;
 using namespace bb::test;
 
 namespace {
-
-RunOptions smoke_options(const fs::path& out, const fs::path& cache) {
-    RunOptions o;
-    o.fidelity = "smoke";
-    o.threads = 1;
-    o.verbose = false;
-    o.out_dir = out.string();
-    o.cache_dir = cache.string();
-    o.max_time = 0.95;  // past the smoke front's impact on R1 (~0.85 s), as SharedApproach does
-    return o;
-}
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
 
 // Every series, summary metric and the end reason of two results files, bit for bit.
 void expect_same_result(const std::string& pa, const std::string& pb) {

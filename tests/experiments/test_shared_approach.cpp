@@ -4,7 +4,6 @@
 // broken approach must never be used.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -13,33 +12,12 @@
 #include "results_file.hpp"
 #include "run.hpp"
 #include "scratch.hpp"
+#include "smoke_runs.hpp"
 
 namespace fs = std::filesystem;
 using namespace bb;
 using namespace bb::exp;
 using namespace bb::test;
-
-namespace {
-
-RunOptions smoke_options(const fs::path& out, const fs::path& cache) {
-    RunOptions o;
-    o.fidelity = "smoke";
-    o.threads = 1;
-    o.verbose = false;
-    o.out_dir = out.string();
-    o.cache_dir = cache.string();
-    // The smoke front passes R1 - 0.25 m at ~0.78 s and hits R1 at ~0.85 s: run past the
-    // impact, not to the profile's 1.2 s.
-    o.max_time = 0.95;
-    return o;
-}
-
-// Same bits (NaN included) in two series.
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-
-}  // namespace
 
 TEST(SharedApproach, TheBaffleResultIsBitwiseTheUnsharedOne) {
     const fs::path dir = scratch_dir("shared_approach");
