@@ -41,20 +41,8 @@ TEST(SharedApproach, TheBaffleResultIsBitwiseTheUnsharedOne) {
     ASSERT_TRUE(a.ok() && b.ok());
     const results::Result& ra = a.file->header();
     const results::Result& rb = b.file->header();
-    ASSERT_EQ(a.file->series_names(), b.file->series_names());
-    for (const std::string& name : a.file->series_names()) {
-        const std::vector<double>* va = a.file->series(name);
-        const std::vector<double>* vb = b.file->series(name);
-        ASSERT_TRUE(va && vb) << name;
-        EXPECT_TRUE(same_bits(*va, *vb)) << name;
-    }
-    ASSERT_EQ(ra.summary.size(), rb.summary.size());
-    for (const auto& [name, v] : ra.summary)
-        EXPECT_TRUE(same_bits({v}, {rb.summary.at(name)}))
-            << name << ": " << v << " vs " << rb.summary.at(name);
+    expect_same_run(*a.file, *b.file);
     EXPECT_GT(ra.summary.at("F_R1_peak"), 0.0);  // the rows were hit after the branch
-    EXPECT_EQ(ra.strings.at("end_reason"), rb.strings.at("end_reason"));
-    EXPECT_EQ(ra.numbers.at("max_overlap_ratio"), rb.numbers.at("max_overlap_ratio"));
     EXPECT_EQ(rb.strings.count("approach"), 1u);
     EXPECT_EQ(ra.strings.count("approach"), 0u);
     // The branched run's own work excludes the approach's.
