@@ -353,4 +353,10 @@ void check_cost(const Case& c, const Estimate& e, double max_hours) {
                     "--max-hours to run it anyway");
 }
 
+double makespan(const std::vector<double>& costs, int jobs) {
+    std::vector<double> slot(static_cast<size_t>(std::max(1, jobs)), 0.0);
+    for (double c : costs) *std::min_element(slot.begin(), slot.end()) += c;
+    return *std::max_element(slot.begin(), slot.end());
+}
+
 }  // namespace bb::exp

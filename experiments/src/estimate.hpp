@@ -100,6 +100,9 @@ inline constexpr double kApproachTimeAssumed = 0.60;
 std::string describe(const Estimate& e);
 // "42 s", "3.1 min", "2.4 h", "12 days", "3.2e+05 years".
 std::string human_time(double seconds);
+// Greedy schedule of the costs (s) on `jobs` slots in the order given (the order a sweep or a
+// trade study starts them: costliest first): the time the last slot ends.
+double makespan(const std::vector<double>& costs, int jobs);
 // Throws bb::UserError when the estimate exceeds max_hours, naming --max-hours.
 void check_cost(const Case& c, const Estimate& e, double max_hours);
 

@@ -28,14 +28,6 @@ constexpr const char* kToRun = "to run";
 constexpr const char* kCurrent = "current (skipped)";
 constexpr const char* kElsewhere = "running elsewhere";
 
-// Greedy schedule of the costs on `jobs` slots, costliest first (the order the sweep starts
-// them): the time the last slot ends.
-double makespan(const std::vector<double>& costs, int jobs) {
-    std::vector<double> slot(static_cast<size_t>(std::max(1, jobs)), 0.0);
-    for (double c : costs) *std::min_element(slot.begin(), slot.end()) += c;
-    return *std::max_element(slot.begin(), slot.end());
-}
-
 std::string str(const char* f, double v) { return fmt::format(fmt::runtime(f), v); }
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "estimate.hpp"
 #include "flume.hpp"
 #include "io/error.hpp"
 #include "process.hpp"
@@ -23,7 +24,8 @@ struct Job {
     const Case* c;
     const Rung* r;
     RunOptions o;
-    double cost;
+    Estimate e;   // with the measured rate of its profile (estimate.hpp)
+    double cost;  // wall s
     std::string packing;
 };
 
@@ -49,10 +51,8 @@ std::vector<Job> trade_queue(const Ladders& L, const TradeRequest& to,
             const Fidelity f = fidelity_for(o);
             const std::string path = result_path(o.out_dir, c->name);
             if (result_is_current(path, *c, f)) continue;
-            const double n = static_cast<double>(particle_count(*c, f));
-            const double horizon =
-                std::min(f.early_stop ? 2.5 : f.max_time, f.max_time);  // typical
-            queue.push_back({c, r, o, n * horizon / f.time_step(), packing_path(*c, f, to.cache)});
+            const Estimate e = estimate_run(*c, f, o, Measurements(o.out_dir));
+            queue.push_back({c, r, o, e, e.wall_s, packing_path(*c, f, to.cache)});
         }
     std::stable_sort(queue.begin(), queue.end(),
                      [](const Job& a, const Job& b) { return a.cost > b.cost; });
@@ -147,14 +147,20 @@ void run_tradeoff(const TradeRequest& to) {
         throw UserError("no rung of the ladder file matches these cases, --rung and --ladder");
     const std::vector<Job> queue = trade_queue(L, to, cases);
     double total = 0;
-    for (const auto& j : queue) total += j.cost;
+    std::vector<double> costs;
+    for (const auto& j : queue) {
+        total += j.e.particle_steps + j.e.packing_particle_steps;
+        costs.push_back(j.cost);
+    }
     const int cores = available_cores();
     const int jobs = to.jobs > 0 ? to.jobs : std::max(1, cores / to.threads);
     threads_per_job(jobs, to.threads, cores);  // refuses jobs x threads > cores
     std::printf(
-        "tradeoff: %zu case(s), %zu rung(s) in all; %zu to run, ~%.2e particle-steps "
-        "(~%.1f h at 8e6 particle-steps/s per thread, %d at once)\n",
-        cases.size(), n_rungs, queue.size(), total, total / (8e6 * to.threads * jobs) / 3600, jobs);
+        "tradeoff: %zu case(s), %zu rung(s) in all; %zu to run, ~%.2e particle-steps, ~%s with "
+        "%d at once (each rung's estimate from the measured rate of its profile; its log says "
+        "which)\n",
+        cases.size(), n_rungs, queue.size(), total, human_time(makespan(costs, jobs)).c_str(),
+        jobs);
     if (to.list) return list_rungs(L, to, cases);
     if (!to.collect_only)
         if (const int failed = run_queue(queue, jobs))

@@ -350,3 +350,11 @@ TEST(RunChecks, AMisspeltProfileKeyIsRefusedWithTheNearestName) {
     EXPECT_NE(m.find("young_scale"), std::string::npos) << m;
     EXPECT_NE(m.find("fidelity.json"), std::string::npos) << m;
 }
+
+TEST(Estimates, TheMakespanIsTheGreedyScheduleInTheOrderGiven) {
+    // Two slots, costliest first: 3 | 2, then 2 joins the 2 (4), then 1 joins the 3 (4).
+    EXPECT_DOUBLE_EQ(makespan({3, 2, 2, 1}, 2), 4.0);
+    EXPECT_DOUBLE_EQ(makespan({3, 2, 2, 1}, 1), 8.0);
+    EXPECT_DOUBLE_EQ(makespan({3, 2, 2, 1}, 8), 3.0);  // more slots than jobs: the longest one
+    EXPECT_DOUBLE_EQ(makespan({}, 2), 0.0);
+}
