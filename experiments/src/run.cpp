@@ -177,27 +177,12 @@ struct Checkpoints {
     double interval = 0;              // wall-clock seconds from one to the next
     double halt_at = 0;  // tests: save one at the first sample at or after this time, then stop
     int resumes = 0;     // how often this run was resumed so far
+    // A branched run: the approach it continues, without the state, series and samples it
+    // was started from (what the run needs to its end: the approach's cost and time).
+    std::optional<Approach> branched_from;
     std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
 };
 constexpr const char* kHalted = "halted after a checkpoint (tests)";
-
-// An approach's record without its engine state, series and samples: what a branched run
-// needs to the end (its cost and time) and no more.
-Approach record_of(const Approach& a) {
-    Approach r;
-    r.key = a.key;
-    r.revision = a.revision;
-    r.t_branch = a.t_branch;
-    r.ek_max = a.ek_max;
-    r.max_closure = a.max_closure;
-    r.wall_time = a.wall_time;
-    r.particle_steps = a.particle_steps;
-    r.time_force = a.time_force;
-    r.time_neighbour = a.time_neighbour;
-    r.time_integrate = a.time_integrate;
-    r.rebuilds = a.rebuilds;
-    return r;
-}
 
 // After a sample: a checkpoint once `interval` of wall clock has passed since the last one (or,
 // in tests, once halt_at is reached). True when the run is to stop here (tests).
@@ -220,7 +205,7 @@ bool maybe_checkpoint(Checkpoints& ck, const FlumeScene& scene, const Probes& pr
     k.end_state = end.save_state();
     k.approach_pending = !sh.save_path.empty();
     k.approach_samples = sh.samples;
-    if (sh.from) k.branched_from = record_of(*sh.from);
+    k.branched_from = ck.branched_from;
     write_checkpoint(ck.path, k);
     ck.last = std::chrono::steady_clock::now();
     return halt;
@@ -503,6 +488,13 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     else if (from)
         probes.adopt(*from);
     share.from = from ? &*from : nullptr;
+    if (from) {
+        Approach lean = *from;
+        lean.engine_state.clear();
+        lean.series.clear();
+        lean.samples.clear();
+        ck.branched_from = std::move(lean);
+    }
     const long long every = std::max(1LL, std::llround(f.sample_interval / scene.sim->dt()));
     if (opt.verbose)
         std::printf("%s: %zu spheres, fidelity %s (%s), dt %.3g s, dt/T_R %.3f, width %.1f m\n",

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "bb/engine/materials.hpp"
@@ -193,24 +194,16 @@ struct Got {
     json::Object settings;
 };
 
-// A pair metric of rung `r` (e.g. t_runup_start: the baffle run's R1 run-up against the free
-// twin's depth): from this case's file and the twin's run of the same rung; NaN when the twin has
-// no current result of it.
-double pair_metric(const Ladders& L, const Rung& r, const Case& c, const results::File& mine,
-                   const std::string& metric, const std::string& out_root,
-                   const std::string& cache_dir) {
+// The free twin's (or baffle twin's) run of rung `r`, for the rung's pair metrics (e.g.
+// t_runup_start: the baffle run's R1 run-up against the free twin's depth); nothing when the twin
+// has no current result of it.
+results::Opened twin_run(const Ladders& L, const Rung& r, const Case& c,
+                         const std::string& out_root, const std::string& cache_dir) {
     const Case& twin = find_case(c.twin());
-    const RunOptions o = rung_options(r, twin, out_root, cache_dir, 1, L.max_time_for(c.name));
+    const RunOptions o = rung_options(r, twin, out_root, cache_dir, 1, L.max_time_for(twin.name));
     const std::string path = result_path(o.out_dir, twin.name);
-    if (!result_is_current(path, twin, fidelity_for(o))) return kNaN;
-    const results::Opened other = results::open(path, twin.name);
-    if (!other.ok()) return kNaN;
-    const metrics::CaseLookup lookup = [&](const std::string& name) -> const metrics::CaseView* {
-        if (name == c.name) return &mine;
-        if (name == twin.name) return other.file.get();
-        return nullptr;
-    };
-    return metrics::value(metric, c.name, lookup).value_or(kNaN);
+    if (!result_is_current(path, twin, fidelity_for(o))) return {};
+    return results::open(path, twin.name);
 }
 
 Got read_rung(const Ladders& L, const Rung& r, const Case& c, const std::string& out_root,
@@ -232,10 +225,20 @@ Got read_rung(const Ladders& L, const Rung& r, const Case& c, const std::string&
     if (result_is_current(path, c, f)) {
         const results::Opened opened = results::open(path, c.name);
         const results::File& file = *opened.file;
-        for (const auto& m : L.metrics)
-            g.values[m] = metrics::get(m).pair()
-                              ? pair_metric(L, r, c, file, m, out_root, cache_dir)
-                              : file.metric(m);
+        std::optional<results::Opened> twin;  // opened at the first pair metric
+        const metrics::CaseLookup lookup =
+            [&](const std::string& name) -> const metrics::CaseView* {
+            if (name == c.name) return &file;
+            return twin && twin->ok() && name == c.twin() ? twin->file.get() : nullptr;
+        };
+        for (const auto& m : L.metrics) {
+            if (!metrics::get(m).pair()) {
+                g.values[m] = file.metric(m);
+                continue;
+            }
+            if (!twin) twin = twin_run(L, r, c, out_root, cache_dir);
+            g.values[m] = metrics::value(m, c.name, lookup).value_or(kNaN);
+        }
         const double pack = file.attr("packing_time");
         g.wall = file.attr("wall_time") - (std::isfinite(pack) ? pack : 0);
         g.psteps = file.attr("particle_steps");

@@ -24,8 +24,7 @@ struct Job {
     const Case* c;
     const Rung* r;
     RunOptions o;
-    Estimate e;   // with the measured rate of its profile (estimate.hpp)
-    double cost;  // wall s
+    Estimate e;  // with the measured rate of its profile (estimate.hpp)
     std::string packing;
 };
 
@@ -52,10 +51,10 @@ std::vector<Job> trade_queue(const Ladders& L, const TradeRequest& to,
             const std::string path = result_path(o.out_dir, c->name);
             if (result_is_current(path, *c, f)) continue;
             const Estimate e = estimate_run(*c, f, o, Measurements(o.out_dir));
-            queue.push_back({c, r, o, e, e.wall_s, packing_path(*c, f, to.cache)});
+            queue.push_back({c, r, o, e, packing_path(*c, f, to.cache)});
         }
     std::stable_sort(queue.begin(), queue.end(),
-                     [](const Job& a, const Job& b) { return a.cost > b.cost; });
+                     [](const Job& a, const Job& b) { return a.e.wall_s > b.e.wall_s; });
     return queue;
 }
 
@@ -150,7 +149,7 @@ void run_tradeoff(const TradeRequest& to) {
     std::vector<double> costs;
     for (const auto& j : queue) {
         total += j.e.particle_steps + j.e.packing_particle_steps;
-        costs.push_back(j.cost);
+        costs.push_back(j.e.wall_s);
     }
     const int cores = available_cores();
     const int jobs = to.jobs > 0 ? to.jobs : std::max(1, cores / to.threads);
