@@ -47,7 +47,7 @@ struct Kernel {
     const double* __restrict IR;
     const double* __restrict IM;
     const double* __restrict M;
-    const double* __restrict II;
+    const double* __restrict CAP;  // each body's rolling cap of this step (rolling_cap)
     const int32_t* __restrict MAT;
     const int64_t* __restrict RS;
     const int32_t* __restrict NB;
@@ -59,7 +59,7 @@ struct Kernel {
     const MaterialTable& mats;
     double dt, L, halfL;
 
-    explicit Kernel(const ForceInputs& in)
+    Kernel(const ForceInputs& in, const double* roll_cap)
         : F(in.p.force.data()),
           T(in.p.torque.data()),
           X(in.p.pos.data()),
@@ -72,7 +72,7 @@ struct Kernel {
           IR(in.p.inv_radius.data()),
           IM(in.p.inv_mass.data()),
           M(in.p.mass.data()),
-          II(in.p.inv_inertia.data()),
+          CAP(roll_cap),
           MAT(in.p.material.data()),
           RS(in.list.row_start().data()),
           NB(in.list.neighbors().data()),
@@ -113,6 +113,11 @@ struct Kernel {
     // Particle i against the walls in its slots.
     [[gnu::always_inline]] void walls(const Self& s, Vec3& fi, Vec3& ti, ChunkSums& acc,
                                       ForceLoop::ChunkScratch& S) const {
+        // Most particles have no wall within reach: all slots -1, and the AND of their ids
+        // is negative only then.
+        static_assert(kWallSlots == 4);
+        const int32_t* ids = WID + s.i * kWallSlots;
+        if ((ids[0] & ids[1] & ids[2] & ids[3]) < 0) return;
         for (int sl = 0; sl < kWallSlots; ++sl) {
             const size_t slot = s.i * kWallSlots + static_cast<size_t>(sl);
             const int32_t w = WID[slot];
@@ -182,11 +187,9 @@ struct Kernel {
         if constexpr (Pair) tqj = -lj * nxt;
         if constexpr (Rolling) {
             if (P->rolling_friction > 0) {
-                const Vec3 ri_t = rolling_torque(P->rolling_friction, cf.fn, li, WH[s.i],
-                                                 dot(WH[s.i], s.w), II[s.i], dt);
+                const Vec3 ri_t = rolling_torque(P->rolling_friction, cf.fn, li, WH[s.i], CAP[s.i]);
                 if constexpr (Pair) {
-                    const Vec3 rj_t = rolling_torque(P->rolling_friction, cf.fn, lj, WH[j],
-                                                     dot(WH[j], W[j]), II[j], dt);
+                    const Vec3 rj_t = rolling_torque(P->rolling_friction, cf.fn, lj, WH[j], CAP[j]);
                     tqi += ri_t;
                     tqj += rj_t;
                     if constexpr (Ledger) acc.pp_roll -= (dot(ri_t, s.w) + dot(rj_t, W[j])) * dt;
@@ -260,8 +263,20 @@ struct Kernel {
 
 template <class Law, bool Periodic, bool Rolling, bool Ledger>
 void ForceLoop::evaluate(const ForceInputs& in, size_t ncls) {
-    const Kernel<Law, Periodic, Rolling, Ledger> k(in);
     const int nthreads = in.threads;
+    if constexpr (Rolling) {
+        // Every body's rolling cap, once per step (contact.hpp, rolling_cap).
+        const size_t n = in.p.size();
+        roll_cap_.resize(n);
+        const Vec3* WH = in.p.omega_hat.data();
+        const Vec3* W = in.p.omega.data();
+        const double* II = in.p.inv_inertia.data();
+        double* cap = roll_cap_.data();
+        const double dt = in.dt;
+#pragma omp parallel for schedule(dynamic, 1024) num_threads(nthreads) if (nthreads > 1)
+        for (size_t i = 0; i < n; ++i) cap[i] = rolling_cap(dot(WH[i], W[i]), II[i], dt);
+    }
+    const Kernel<Law, Periodic, Rolling, Ledger> k(in, roll_cap_.data());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads) if (nthreads > 1)
     for (int c = 0; c < kChunks; ++c) {
         ChunkScratch& S = scratch_[static_cast<size_t>(c)];

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 #include "engine_test_util.hpp"
@@ -283,4 +285,56 @@ TEST(RollingFriction, TypeADoesNotSpinUpASphereAtRest) {
         "%.2e); booked rolling dissipation %.2e J vs initial spin energy %.2e J\n",
         wmax, w0, chatter, sim.ledger().rolling[1], 0.2 * mass * kR * kR * w0 * w0);
     EXPECT_LE(wmax, w0);
+}
+
+// The rolling cap is taken once per body and step (contact.hpp rolling_cap) and each contact
+// applies min(μ_r F_n l, cap). Until the cap moved to the body, every contact side evaluated
+// it itself, and only where it could bind: the full torque unless |ω| ≤ 12 Δt μ_r F_n l / I
+// (with a margin of 1e-15, above the ~7e-16 the two sides' six roundings can differ by), else
+// min(full, I|ω|/(12 Δt)). Above the margin the cap exceeds the full torque by construction, so
+// min() returns the full torque and both forms agree bit for bit; this checks it where they
+// could part: spin rates drawn within 1e-13 (relative) of the threshold on either side, as well
+// as far from it. A difference of one rounding in rolling_cap (say I|ω| computed as |ω|/(I⁻¹),
+// or 1/(12 Δt) taken first) would fail here, and it would change every rolling run's bits.
+TEST(RollingFriction, ThePerBodyCapIsThePerContactOneBitForBit) {
+    auto per_contact = [](double mu_r, double fn, double lever, const Vec3& w_hat, double w_mag,
+                          double inv_inertia, double dt) {
+        const double full = mu_r * fn * lever;
+        const double t12 = 12.0 * dt;
+        const double cap = w_mag > full * t12 * inv_inertia * (1 + 1e-15)
+                               ? std::numeric_limits<double>::infinity()
+                               : w_mag * (1.0 / inv_inertia) / t12;
+        return w_hat * (-std::min(full, cap));
+    };
+    uint64_t state = 0x9e3779b97f4a7c15ULL;
+    auto uniform = [&]() {  // splitmix64 -> [0, 1)
+        uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+    };
+    long long differ = 0, capped = 0;
+    const int n = 200000;
+    for (int k = 0; k < n; ++k) {
+        const double mu_r = 0.01 + 0.2 * uniform();
+        const double fn = std::pow(10.0, -3 + 6 * uniform());          // 1 mN to 1 kN
+        const double lever = 0.002 + 0.01 * uniform();                 // 2 to 12 mm
+        const double inv_inertia = std::pow(10.0, 4 + 6 * uniform());  // spheres of 3 to 20 mm
+        const double dt = std::pow(10.0, -7 + 3 * uniform());
+        const double threshold = mu_r * fn * lever * 12 * dt * inv_inertia;
+        // Half the draws within ±1e-13 of the threshold, half over ±6 decades around it.
+        const double w_mag = k % 2 == 0 ? threshold * (1 + 1e-13 * (2 * uniform() - 1))
+                                        : threshold * std::pow(10.0, 6 * (2 * uniform() - 1));
+        const Vec3 w_hat{0.6, 0.0, -0.8};
+        const Vec3 a = per_contact(mu_r, fn, lever, w_hat, w_mag, inv_inertia, dt);
+        using bb::engine::rolling_cap, bb::engine::rolling_torque;
+        const Vec3 b = rolling_torque(mu_r, fn, lever, w_hat, rolling_cap(w_mag, inv_inertia, dt));
+        if (std::memcmp(&a, &b, sizeof(Vec3)) != 0) ++differ;
+        if (w_mag * (1.0 / inv_inertia) / (12 * dt) < mu_r * fn * lever) ++capped;
+    }
+    std::printf("[rolling cap] %lld of %d draws differ; the cap bound in %lld\n", differ, n,
+                capped);
+    EXPECT_EQ(differ, 0);
+    EXPECT_GT(capped, n / 4);  // both branches were exercised
+    EXPECT_LT(capped, 3 * n / 4);
 }

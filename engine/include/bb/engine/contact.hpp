@@ -29,7 +29,6 @@
 //              contact point (R_i − δ/2) and ω̂_i i's own unit angular velocity (type A).
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "bb/engine/materials.hpp"
 #include "bb/engine/vec3.hpp"
@@ -129,23 +128,24 @@ struct HertzMindlin {
 // Most contacts one sphere can have at once (kissing number): the rolling-torque limiter below.
 inline constexpr double kMaxContactsPerSphere = 12;
 
-// Type-A rolling torque on a body with unit angular velocity w_hat (zero vector at rest), spin
-// rate w_mag and inverse moment of inertia `inv_inertia`. Type A applies its full torque
-// μ_r F_n l against ω̂ however slow the spin, so near rest it would reverse ω every step and pump
-// energy (chatter). The torque of one contact is therefore capped at I|ω|/(12 Δt): the sum over
-// up to 12 contacts can at most stop the spin within a step, never reverse it. Above that spin
-// rate (all practical rolling) this is exactly Eq. 24.
+// Type-A rolling torque, in two parts. Type A applies its full torque μ_r F_n l against ω̂
+// however slow the spin, so near rest it would reverse ω every step and pump energy (chatter).
+// The torque of one contact is therefore capped at I|ω|/(12 Δt): the sum over up to 12 contacts
+// can at most stop the spin within a step, never reverse it. Above that spin rate (all practical
+// rolling) this is exactly Eq. 24.
+//
+// The cap belongs to the body (its spin rate w_mag and inverse moment of inertia), not to the
+// contact, so the force loop takes it once per body and step (rolling_cap) instead of once per
+// contact side: two divisions per body instead of up to four per contact.
+inline double rolling_cap(double w_mag, double inv_inertia, double dt) {
+    return w_mag * (1.0 / inv_inertia) / (kMaxContactsPerSphere * dt);
+}
+
+// The rolling torque of one contact on a body with unit angular velocity w_hat (zero vector at
+// rest) and rolling cap `cap` (rolling_cap of the body this step).
 inline Vec3 rolling_torque(double mu_r, double fn_pos, double lever, const Vec3& w_hat,
-                           double w_mag, double inv_inertia, double dt) {
-    const double full = mu_r * fn_pos * lever;
-    // The cap's two divisions are needed only near rest: when |ω| exceeds 12 Δt full / I by more
-    // than the rounding of either side (1e-15 relative, ~9 ulp), cap > full for certain and the
-    // torque is the full one.
-    const double t12 = kMaxContactsPerSphere * dt;
-    const double cap = w_mag > full * t12 * inv_inertia * (1 + 1e-15)
-                           ? std::numeric_limits<double>::infinity()
-                           : w_mag * (1.0 / inv_inertia) / t12;
-    return w_hat * (-std::min(full, cap));
+                           double cap) {
+    return w_hat * (-std::min(mu_r * fn_pos * lever, cap));
 }
 
 }  // namespace bb::engine

@@ -78,6 +78,7 @@ class ForceLoop {
   private:
     std::array<size_t, kChunks + 1> chunk_begin_{};
     std::vector<ChunkScratch> scratch_ = std::vector<ChunkScratch>(kChunks);
+    std::vector<double> roll_cap_;  // each body's rolling cap of this step (rolling_cap)
 };
 
 }  // namespace bb::engine
