@@ -31,6 +31,7 @@ json::Value bench_json(const engine::BenchResult& r) {
                         {"pairs_in_list", r.pairs},
                         {"halo_fraction", r.halo_fraction},
                         {"dt", r.dt},
+                        {"start_time_s", r.start_time},
                         {"threads_used", r.threads_used}};
 }
 }  // namespace
@@ -52,6 +53,12 @@ void register_engine_commands(CLI::App& app) {
     bench->add_option("--threads", opt->threads, "threads (default: all cores)")
         ->check(bb::cli::non_negative());
     bench->add_option("--from", opt->from_csv, "starting packing, CSV with id,x,y,z,radius (m)")
+        ->check(CLI::ExistingFile);
+    bench
+        ->add_option("--state", opt->state_file,
+                     "start from a saved engine state (`bafflebench run CASE --save-state T "
+                     "FILE`): a flowing run's scene, materials, dt and skin; times what a run "
+                     "spends (the other scene options do not apply)")
         ->check(CLI::ExistingFile);
     bench
         ->add_option("--young", opt->young,
@@ -102,8 +109,14 @@ void register_engine_commands(CLI::App& app) {
             std::cout << json::dump(out);
             return;
         }
-        std::printf("dense chute: %lld particles, %lld steps of %.3g s, %d thread(s)\n",
-                    r.particles, r.steps, r.dt, r.threads);
+        if (o.state_file.empty())
+            std::printf("dense chute: %lld particles, %lld steps of %.3g s, %d thread(s)\n",
+                        r.particles, r.steps, r.dt, r.threads);
+        else
+            std::printf(
+                "state %s (t = %.4f s): %lld particles, %lld steps of %.3g s, %d "
+                "thread(s)\n",
+                o.state_file.c_str(), r.start_time, r.particles, r.steps, r.dt, r.threads);
         std::printf("  particle-steps/s  %.3e  (%.3e per CPU second)\n", r.particle_steps_per_s,
                     r.particle_steps_per_cpu_s);
         std::printf("  time shares       force %.0f %%, neighbour %.0f %%, integration %.0f %%\n",

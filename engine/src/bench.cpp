@@ -14,6 +14,19 @@
 namespace bb::engine {
 
 Simulation make_bench_scene(const BenchOptions& opt) {
+    if (!opt.state_file.empty()) {
+        if (!opt.from_csv.empty() || opt.particles > 0)
+            throw UserError(
+                "bench: --state takes the scene from the state; not with --from or "
+                "--particles");
+        SimulationConfig cfg;
+        cfg.threads = opt.threads;
+        cfg.adaptive_threads = opt.adaptive_threads;
+        cfg.label = "bench";
+        Simulation sim(MaterialTable{}, cfg);
+        sim.restore_state_file(opt.state_file);  // keeps the threads and the label
+        return sim;
+    }
     if (!(opt.young > 0) || !(opt.dt >= 0) || !(opt.skin_diameters > 0) || !(opt.speed >= 0))
         throw UserError("bench: young and skin must be > 0, dt and speed >= 0");
     MaterialTable mt;
@@ -83,6 +96,7 @@ BenchResult run_bench(const BenchOptions& opt) {
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
         return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
     };
+    const double t_start = sim.time();
     const double c0 = cpu_now();
     const auto t0 = std::chrono::steady_clock::now();
     sim.step(opt.steps);
@@ -108,6 +122,7 @@ BenchResult run_bench(const BenchOptions& opt) {
     r.contacts = st.contacts;
     r.pairs = st.pairs_in_list;
     r.halo_fraction = st.halo_fraction;
+    r.start_time = t_start;
     r.dt = sim.dt();
     r.threads_used = st.threads_used;
     return r;

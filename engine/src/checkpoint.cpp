@@ -31,7 +31,6 @@ constexpr uint32_t kByteOrder = 0x01020304;
 // Writes fields.
 class Out {
   public:
-    static constexpr bool kReading = false;
     template <class T>
     void pod(const T& v) {
         static_assert(std::is_trivially_copyable_v<T>);
@@ -62,7 +61,6 @@ class Out {
 // Reads the same fields back, checking every length against what is left.
 class In {
   public:
-    static constexpr bool kReading = true;
     explicit In(std::string_view b) : b_(b) {}
     template <class T>
     void pod(T& v) {
@@ -333,6 +331,7 @@ void Simulation::restore_state(std::string_view bytes) {
     *this = std::move(s);
     cfg_.label = mine.label;
     cfg_.threads = mine.threads;
+    cfg_.adaptive_threads = mine.adaptive_threads;
     cfg_.parallel_min_particles = mine.parallel_min_particles;
     cfg_.max_overlap_ratio = mine.max_overlap_ratio;
     cfg_.max_energy_growth = mine.max_energy_growth;

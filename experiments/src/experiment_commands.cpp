@@ -98,11 +98,20 @@ void add_run(CLI::App& app) {
     run->add_option("--snapshots", ro->snapshot_interval,
                     "store particle snapshots every S seconds and write CASE.xdmf for ParaView")
         ->check(bb::cli::positive());
+    run->add_option("--save-state", ro->state_file,
+                    "write the engine's whole state to this file at the first sample at or "
+                    "after --save-state-at (for `bafflebench bench --state FILE`: a flowing "
+                    "run's load); the run goes on");
+    run->add_option("--save-state-at", ro->state_at,
+                    "simulated time of --save-state (s; default 0: the first sample)")
+        ->check(CLI::NonNegativeNumber);
     auto max_hours = std::make_shared<double>(kDefaultMaxHours);
     run->add_option("--max-hours", *max_hours,
                     "refuse a run estimated to take longer (hours; default 720, 30 days)")
         ->check(finite_positive());
     run->callback([ro, case_name, max_hours]() {
+        if (ro->state_at > 0 && ro->state_file.empty())
+            throw UserError("--save-state-at needs --save-state FILE");
         const Case& c = find_case(*case_name);
         const Fidelity f = fidelity_for(*ro);
         check_run(c, f, *ro);
@@ -118,6 +127,9 @@ void add_run(CLI::App& app) {
         check_cost(c, e, *max_hours);
         const std::string path = run_case(c, *ro);
         std::printf("wrote %s\n", path.c_str());
+        if (!ro->state_file.empty() && !std::filesystem::exists(ro->state_file))
+            std::printf("warning: the run ended before t = %g s: no state written to %s\n",
+                        ro->state_at, ro->state_file.c_str());
         for (const char* k : {"u_f_max", "h_f_max", "N_Fr", "F_R1_peak", "F_R2_peak",
                               "runup_R1_max", "runup_R2_max"}) {
             const double v = summary_value(path, k);

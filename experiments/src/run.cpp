@@ -290,6 +290,7 @@ std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fi
         opt.snapshot_interval > 0 ? std::max(1LL, std::llround(opt.snapshot_interval / dt)) : 0;
     if (snap_every) take_snapshot(sim, rec);
     long long steps_done = 0;
+    bool state_saved = false;
     while (sim.time() < f.max_time - 0.5 * dt) {
         // One step at a time (as fast as step(every)): the row forces are accumulated into
         // their interval means after every step.
@@ -305,6 +306,13 @@ std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fi
         const auto es = end_sample(scene, probes);
         const auto why = end.observe(es);
         maybe_save_approach(share, scene, probes, es);
+        if (!opt.state_file.empty() && !state_saved && sim.time() >= opt.state_at - 0.5 * dt) {
+            sim.save_state_file(opt.state_file);
+            state_saved = true;
+            if (opt.verbose)
+                std::printf("%s: engine state at t = %.4f s written to %s\n", c.name.c_str(),
+                            sim.time(), opt.state_file.c_str());
+        }
         if (f.early_stop && why) return *why;
         progress.tick(sim, f.max_time);
         if (maybe_checkpoint(ck, scene, probes, end, share)) return kHalted;

@@ -39,6 +39,10 @@ struct RunOptions {
     // Tests only: save a checkpoint at the first sample at or after this simulated time (s), then
     // stop as if killed, writing no results (run_case returns ""); 0: never.
     double halt_after_checkpoint_at = 0;
+    // Non-empty: write the engine's state (Simulation::save_state_file) to this file at the first
+    // sample at or after state_at (s), for `bafflebench bench --state`; the run goes on.
+    std::string state_file;
+    double state_at = 0;
 };
 
 // Everything a run measured, before it is written.

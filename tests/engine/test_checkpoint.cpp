@@ -187,12 +187,14 @@ TEST(Checkpoint, FileRoundTripKeepsLabelAndThreadsOfTheReceiver) {
     a.save_state_file(path);
     SimulationConfig other = flume_config(2);
     other.label = "branch";
-    other.dt = 1e-6;  // the state's Δt wins: it is physics
+    other.dt = 1e-6;                                        // the state's Δt wins: it is physics
+    other.adaptive_threads = !a.config().adaptive_threads;  // thread settings are the receiver's
     Simulation b(flume_materials(), other);
     b.restore_state_file(path);
     std::filesystem::remove(path);
     EXPECT_EQ(b.config().label, "branch");
     EXPECT_EQ(b.config().threads, 2);
+    EXPECT_EQ(b.config().adaptive_threads, other.adaptive_threads);
     EXPECT_EQ(b.dt(), a.dt());
     a.step(300);
     b.step(300);

@@ -8,7 +8,10 @@
 #include <filesystem>
 
 #include "approach.hpp"
+#include "bb/engine/bench.hpp"
+#include "bb/engine/simulation.hpp"
 #include "catalog.hpp"
+#include "io/error.hpp"
 #include "results_file.hpp"
 #include "resume.hpp"
 #include "run.hpp"
@@ -110,4 +113,48 @@ TEST(RunResume, ACheckpointOfOtherParametersOrRevisionOrAPartialOneIsNotUsed) {
     EXPECT_FALSE(read_checkpoint((dir / "none.resume").string(), k.key, "abc", why));
     EXPECT_EQ(why, "");
     fs::remove_all(dir);
+}
+
+// `run --save-state FILE --save-state-at T` (RunOptions::state_file) writes the engine's state at
+// the first sample at or after T and leaves the run as it was; `bench --state FILE` times steps
+// from exactly that state (a flowing run's load instead of a block at rest).
+TEST(RunResume, ASavedStateIsTheRunsAtThatTimeAndBenchesFromThere) {
+    const fs::path dir = scratch_dir("save_state");
+    const fs::path cache = dir / "cache";
+    const Case& c = find_case("mono-d10-a35-free");
+    RunOptions plain = smoke_options(dir / "plain", cache);
+    plain.max_time = 0.3;
+    plain.share_approach = false;
+    run_case(c, plain);
+    RunOptions saving = plain;
+    saving.out_dir = (dir / "saving").string();
+    saving.state_file = (dir / "flow.state").string();
+    saving.state_at = 0.2;
+    run_case(c, saving);
+    {
+        const results::Opened a = results::open(result_path(plain.out_dir, c.name));
+        const results::Opened b = results::open(result_path(saving.out_dir, c.name));
+        ASSERT_TRUE(a.ok() && b.ok());
+        expect_same_run(*a.file, *b.file);
+    }
+
+    ASSERT_TRUE(fs::exists(saving.state_file));
+    engine::Simulation sim(engine::MaterialTable{}, engine::SimulationConfig{});
+    sim.restore_state_file(saving.state_file);
+    const double interval = fidelity_for(saving).sample_interval;
+    EXPECT_GE(sim.time(), 0.2 - 1e-9);
+    EXPECT_LT(sim.time(), 0.2 + interval + 1e-9);
+    EXPECT_GT(sim.particles().size(), 0u);
+
+    engine::BenchOptions b;
+    b.state_file = saving.state_file;
+    b.steps = 20;
+    b.threads = 1;
+    const engine::BenchResult r = engine::run_bench(b);
+    EXPECT_EQ(r.particles, static_cast<long long>(sim.particles().size()));
+    EXPECT_EQ(r.dt, sim.dt());
+    EXPECT_GT(r.start_time, sim.time());  // after the bench's 50 warm-up steps
+    EXPECT_GT(r.particle_steps_per_s, 0);
+    b.from_csv = "packing.csv";
+    EXPECT_THROW(engine::run_bench(b), UserError);
 }

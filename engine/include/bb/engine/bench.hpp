@@ -16,6 +16,10 @@ struct BenchOptions {
     long long steps = 2000;
     int threads = 1;
     std::string from_csv;  // id,x,y,z,radius (m); overrides the generated block
+    // A saved engine state (Simulation::save_state_file, e.g. `bafflebench run --save-state`):
+    // the scene, its materials, Δt and skin as they were (overrides everything above but the
+    // steps and threads). A flowing run's state times what a run spends, unlike a block at rest.
+    std::string state_file;
     double diameter = 0.010;
     double slope_deg = 35;
     double young = 50e9;  // particle Young's modulus (Pa); the flume's scales with it
@@ -39,6 +43,7 @@ struct BenchResult {
     double share_force = 0, share_neighbor = 0, share_integrate = 0;
     long long rebuilds = 0, contacts = 0, pairs = 0;
     double halo_fraction = 0;
+    double start_time = 0;  // simulated time of the scene when the timing began (s)
     double dt = 0;
     int threads_used = 1;  // the thread guard's choice at the end
 };
