@@ -56,9 +56,9 @@ void register_engine_commands(CLI::App& app) {
         ->check(CLI::ExistingFile);
     bench
         ->add_option("--state", opt->state_file,
-                     "start from a saved engine state (`bafflebench run CASE --save-state T "
-                     "FILE`): a flowing run's scene, materials, dt and skin; times what a run "
-                     "spends (the other scene options do not apply)")
+                     "start from a saved engine state (`bafflebench run CASE --save-state FILE "
+                     "--save-state-at T`): a flowing run's scene, materials, dt and skin; times "
+                     "what a run spends (the other scene options do not apply)")
         ->check(CLI::ExistingFile);
     bench
         ->add_option("--young", opt->young,

@@ -125,9 +125,15 @@ void add_run(CLI::App& app) {
         std::printf("%s: %s\n", c.name.c_str(), describe(e).c_str());
         std::fflush(stdout);
         check_cost(c, e, *max_hours);
+        // A state file there before the run is not this run's.
+        auto written_at = [&]() {
+            std::error_code ec;
+            return std::filesystem::last_write_time(ro->state_file, ec);
+        };
+        const auto state_before = written_at();
         const std::string path = run_case(c, *ro);
         std::printf("wrote %s\n", path.c_str());
-        if (!ro->state_file.empty() && !std::filesystem::exists(ro->state_file))
+        if (!ro->state_file.empty() && written_at() == state_before)
             std::printf("warning: the run ended before t = %g s: no state written to %s\n",
                         ro->state_at, ro->state_file.c_str());
         for (const char* k : {"u_f_max", "h_f_max", "N_Fr", "F_R1_peak", "F_R2_peak",

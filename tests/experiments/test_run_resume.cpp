@@ -157,4 +157,5 @@ TEST(RunResume, ASavedStateIsTheRunsAtThatTimeAndBenchesFromThere) {
     EXPECT_GT(r.particle_steps_per_s, 0);
     b.from_csv = "packing.csv";
     EXPECT_THROW(engine::run_bench(b), UserError);
+    fs::remove_all(dir);
 }
