@@ -273,11 +273,11 @@ void ForceLoop::evaluate(const ForceInputs& in, size_t ncls) {
         const double* II = in.p.inv_inertia.data();
         double* cap = roll_cap_.data();
         const double dt = in.dt;
-#pragma omp parallel for schedule(dynamic, 1024) num_threads(nthreads) if (nthreads > 1)
+#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1)
         for (size_t i = 0; i < n; ++i) cap[i] = rolling_cap(dot(WH[i], W[i]), II[i], dt);
     }
     const Kernel<Law, Periodic, Rolling, Ledger> k(in, roll_cap_.data());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads) if (nthreads > 1)
+#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1)
     for (int c = 0; c < kChunks; ++c) {
         ChunkScratch& S = scratch_[static_cast<size_t>(c)];
         S.halo.clear();

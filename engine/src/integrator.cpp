@@ -5,17 +5,15 @@
 
 namespace bb::engine {
 
-namespace {
-// Particles per scheduling block: dynamic scheduling lets a thread on a free core take the work
-// of one the scheduler has parked (the updates are independent, so results do not change).
-constexpr int kBlock = 1024;
-}  // namespace
+// Every loop here and in the force loop splits the particles into the same contiguous share per
+// thread (static schedule), so each thread updates the particles whose contacts it evaluates and
+// their data stay in its core's cache between the phases.
 
 void half_kick(Particles& p, double dt, const Vec3& gravity, int threads) {
     const double h = 0.5 * dt;
     const Vec3 g = gravity;
     const size_t n = p.size();
-#pragma omp parallel for schedule(dynamic, kBlock) num_threads(threads) if (threads > 1)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
     for (size_t i = 0; i < n; ++i) {
         p.vel[i] += (p.force[i] * p.inv_mass[i] + g) * h;
         p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
@@ -38,7 +36,7 @@ DriftReport kick_drift_impl(Particles& p, const DriftOptions& opt) {
     double maxr2 = 0, maxw2 = 0;
     double lox = 1e300, loy = 1e300, loz = 1e300, hix = -1e300, hiy = -1e300, hiz = -1e300;
     long long leaving = 0, bad = 0;
-#pragma omp parallel for schedule(dynamic, kBlock) num_threads(nthreads) if (nthreads > 1) \
+#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1) \
     reduction(max : maxr2, maxw2, hix, hiy, hiz) reduction(min : lox, loy, loz) reduction(+ : leaving, bad)
     for (size_t i = 0; i < n; ++i) {
         Vec3 v0 = p.vel[i], w0 = p.omega[i];
