@@ -24,7 +24,7 @@ Simulation make_bench_scene(const BenchOptions& opt) {
         cfg.adaptive_threads = opt.adaptive_threads;
         cfg.label = "bench";
         Simulation sim(MaterialTable{}, cfg);
-        sim.restore_state_file(opt.state_file);  // keeps the threads and the label
+        sim.restore_state_file(opt.state_file);  // keeps threads, thread guard and label
         return sim;
     }
     if (!(opt.young > 0) || !(opt.dt >= 0) || !(opt.skin_diameters > 0) || !(opt.speed >= 0))

@@ -5,9 +5,10 @@
 
 namespace bb::engine {
 
-// Every loop here and in the force loop splits the particles into the same contiguous share per
-// thread (static schedule), so each thread updates the particles whose contacts it evaluates and
-// their data stay in its core's cache between the phases.
+// Every loop here and in the force loop splits the particles into contiguous shares per thread
+// (static schedule): the same shares when the thread count divides the force loop's 64 chunks,
+// within a chunk of them otherwise. Each thread then updates the particles whose contacts it
+// evaluates, and their data stay in its core's cache between the phases.
 
 void half_kick(Particles& p, double dt, const Vec3& gravity, int threads) {
     const double h = 0.5 * dt;
