@@ -71,10 +71,8 @@ void NeighborList::fill_rows(const CellGrid& grid, const Vec3* pos, const double
     if (blocks == 1) {
         nbr_.clear();
         nbr_.reserve(nbr_capacity_);
-        for (size_t i = 0; i < n; ++i) {
-            grid.for_candidates(i, pos, rad, skin, [&](int32_t j) { nbr_.push_back(j); });
-            row_start_[i + 1] = static_cast<int64_t>(nbr_.size());
-        }
+        grid.for_rows(0, n, pos, rad, skin, nbr_,
+                      [&](size_t i, size_t k) { row_start_[i + 1] = static_cast<int64_t>(k); });
     } else {
         block_nbr_.resize(static_cast<size_t>(blocks));
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
@@ -83,10 +81,9 @@ void NeighborList::fill_rows(const CellGrid& grid, const Vec3* pos, const double
             out.clear();
             const size_t a = n * static_cast<size_t>(t) / static_cast<size_t>(blocks);
             const size_t b = n * static_cast<size_t>(t + 1) / static_cast<size_t>(blocks);
-            for (size_t i = a; i < b; ++i) {
-                grid.for_candidates(i, pos, rad, skin, [&](int32_t j) { out.push_back(j); });
-                row_start_[i + 1] = static_cast<int64_t>(out.size());  // within the block
-            }
+            grid.for_rows(a, b, pos, rad, skin, out, [&](size_t i, size_t k) {
+                row_start_[i + 1] = static_cast<int64_t>(k);  // within the block
+            });
         }
         size_t total = 0;
         for (int t = 0; t < blocks; ++t) {

@@ -5,10 +5,14 @@
 // block still meets it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
+#include <vector>
 
+#include "bb/engine/neighbor_list.hpp"
 #include "engine_test_util.hpp"
 
 using namespace bbtest;
@@ -154,4 +158,87 @@ TEST(NeighbourList, FlowSeesEveryContactEveryStep) {
     EXPECT_EQ(worst, 0);
     EXPECT_GT(sim.ledger().removed_count, 0);  // it reached the outlet
     EXPECT_GT(sim.stats().wall_refreshes, 0);
+}
+
+// The order of each row sets the order in which a particle's contact forces are summed, so the
+// results' bits depend on it: it must be the documented one (the 27 neighbouring cells in x, y, z
+// order, each in slot order, j > i), whatever shortcut the build takes. Checked against a
+// cell-by-cell reference on a polydisperse cloud, open and periodic in y, with cells at the
+// box's faces (where the z runs are clipped) and empty cells.
+TEST(NeighbourList, RowsAreTheNeighbouringCellsInVisitingOrder) {
+    for (const bool periodic : {false, true}) {
+        std::mt19937_64 rng(periodic ? 7 : 3);
+        std::uniform_real_distribution<double> ux(0.0, 0.4), uy(0.0, 0.1), uz(0.0, 0.06),
+            ur(0.002, 0.006);
+        const size_t n = 3000;
+        std::vector<Vec3> pos0(n);
+        std::vector<double> rad0(n);
+        for (size_t i = 0; i < n; ++i) {
+            pos0[i] = {ux(rng), uy(rng), uz(rng)};
+            rad0[i] = ur(rng);
+        }
+        bb::engine::PeriodicY per;
+        per.on = periodic;
+        per.lo = 0;
+        per.hi = 0.1;
+        Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+        double rmax = 0;
+        for (size_t i = 0; i < n; ++i) {
+            lo = {std::min(lo.x, pos0[i].x), std::min(lo.y, pos0[i].y), std::min(lo.z, pos0[i].z)};
+            hi = {std::max(hi.x, pos0[i].x), std::max(hi.y, pos0[i].y), std::max(hi.z, pos0[i].z)};
+            rmax = std::max(rmax, rad0[i]);
+        }
+        const double skin = 0.004;
+        bb::engine::CellGrid grid;
+        grid.size(lo, hi, rmax, skin, n, per);
+        std::vector<int32_t> keep(n);
+        for (size_t i = 0; i < n; ++i) keep[i] = static_cast<int32_t>(i);
+        const std::vector<int32_t> perm = grid.sort(keep, pos0.data());
+        std::vector<Vec3> pos(n);
+        std::vector<double> rad(n);
+        for (size_t i = 0; i < n; ++i) {
+            pos[i] = pos0[static_cast<size_t>(perm[i])];
+            rad[i] = rad0[static_cast<size_t>(perm[i])];
+        }
+        const long nx = grid.cells_x(), ny = grid.cells_y(), nz = grid.cells_z();
+        ASSERT_GE(nz, 3);  // the z runs are clipped at both faces and whole inside
+        ASSERT_GE(ny, periodic ? 3 : 2);
+
+        std::vector<int32_t> got;
+        std::vector<size_t> row_end(n);
+        grid.for_rows(0, n, pos.data(), rad.data(), skin, got,
+                      [&](size_t i, size_t k) { row_end[i] = k; });
+
+        const double L = per.length();
+        size_t at = 0, pairs = 0;
+        for (size_t i = 0; i < n; ++i) {
+            std::vector<int32_t> want;
+            const long c = grid.cell_of(pos[i]);
+            const long iz0 = c % nz, iy0 = (c / nz) % ny, ix0 = c / (nz * ny);
+            for (long dx = -1; dx <= 1; ++dx)
+                for (long dy = -1; dy <= 1; ++dy)
+                    for (long dz = -1; dz <= 1; ++dz) {
+                        const long ix = ix0 + dx, iz = iz0 + dz;
+                        long iy = iy0 + dy;
+                        if (periodic) iy = (iy + ny) % ny;
+                        if (ix < 0 || ix >= nx || iy < 0 || iy >= ny || iz < 0 || iz >= nz)
+                            continue;
+                        const auto [b, e] = grid.slots_of_cell((ix * ny + iy) * nz + iz);
+                        for (int64_t j = std::max<int64_t>(b, static_cast<int64_t>(i) + 1); j < e;
+                             ++j) {
+                            Vec3 d = pos[i] - pos[static_cast<size_t>(j)];
+                            if (periodic) d.y -= L * std::nearbyint(d.y * (1.0 / L));
+                            const double cut = rad[i] + rad[static_cast<size_t>(j)] + skin;
+                            if (dot(d, d) < cut * cut) want.push_back(static_cast<int32_t>(j));
+                        }
+                    }
+            const std::vector<int32_t> row(got.begin() + static_cast<std::ptrdiff_t>(at),
+                                           got.begin() + static_cast<std::ptrdiff_t>(row_end[i]));
+            ASSERT_EQ(row, want) << "row " << i << (periodic ? " (periodic)" : " (open)");
+            at = row_end[i];
+            pairs += want.size();
+        }
+        EXPECT_EQ(got.size(), pairs);
+        EXPECT_GT(pairs, n);  // a cloud dense enough for rows of several cells
+    }
 }

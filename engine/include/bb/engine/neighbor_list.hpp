@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "bb/engine/boundaries.hpp"
@@ -30,13 +31,31 @@ class CellGrid {
     // Counting sort by cell of the slots `keep` (positions pos[keep[k]]): returns the
     // permutation new slot -> old slot and records where each cell's run of new slots starts.
     std::vector<int32_t> sort(const std::vector<int32_t>& keep, const Vec3* pos);
-    // Calls emit(j) for every j > i (new slots, after the sort) within R_i + R_j + skin of i, in
-    // a fixed order: the 27 (or 9) neighbouring cells, each in slot order.
-    template <class Emit>
-    void for_candidates(size_t i, const Vec3* pos, const double* rad, double skin,
-                        Emit&& emit) const;
+    // Appends to `out`, for each slot i in [a, b) in order (new slots, after the sort), every
+    // j > i within R_i + R_j + skin of i, in a fixed order (the 27, or 9, neighbouring cells,
+    // each in slot order), and then calls row_done(i, number of entries of out so far).
+    template <class RowDone>
+    void for_rows(size_t a, size_t b, const Vec3* pos, const double* rad, double skin,
+                  std::vector<int32_t>& out, RowDone&& row_done) const;
+
+    // Cells along x, y, z, and the slots [first, second) of cell c after the sort.
+    long cells_x() const { return nx_; }
+    long cells_y() const { return ny_; }
+    long cells_z() const { return nz_; }
+    std::pair<int64_t, int64_t> slots_of_cell(long c) const {
+        return {cell_start_[static_cast<size_t>(c)], cell_start_[static_cast<size_t>(c) + 1]};
+    }
 
   private:
+    // The candidate slots of the particles of cell c: one run per neighbouring (x, y) column in
+    // visiting order, its cells z-1 .. z+1 together (z is the fastest cell index, so they are
+    // contiguous and in the order the cells would be visited one by one).
+    struct Stencil {
+        int64_t begin[9], end[9];
+        int runs = 0;
+    };
+    Stencil stencil(long c) const;
+
     Vec3 lo_;
     double ylo_ = 0, h_ = 1, hy_ = 1, L_ = 0, invL_ = 0;
     long nx_ = 1, ny_ = 1, nz_ = 1;
@@ -74,13 +93,12 @@ class NeighborList {
     size_t nbr_capacity_ = 0;
 };
 
-template <class Emit>
-void CellGrid::for_candidates(size_t i, const Vec3* pos, const double* rad, double skin,
-                              Emit&& emit) const {
-    const Vec3 xi = pos[i];
-    const long c = cell_of(xi);
+inline CellGrid::Stencil CellGrid::stencil(long c) const {
+    Stencil s;
     const long iz0 = c % nz_, iy0 = (c / nz_) % ny_, ix0 = c / (nz_ * ny_);
     const long dy_lo = ny_ == 1 ? 0 : -1, dy_hi = ny_ == 1 ? 0 : 1;
+    const size_t z_lo = static_cast<size_t>(std::max(iz0 - 1, 0L)),
+                 z_hi = static_cast<size_t>(std::min(iz0 + 1, nz_ - 1));
     for (long dx = -1; dx <= 1; ++dx) {
         const long ix = ix0 + dx;
         if (ix < 0 || ix >= nx_) continue;
@@ -91,20 +109,55 @@ void CellGrid::for_candidates(size_t i, const Vec3* pos, const double* rad, doub
             } else if (iy < 0 || iy >= ny_) {
                 continue;
             }
-            for (long dz = -1; dz <= 1; ++dz) {
-                const long iz = iz0 + dz;
-                if (iz < 0 || iz >= nz_) continue;
-                const size_t cc = static_cast<size_t>((ix * ny_ + iy) * nz_ + iz);
-                for (int64_t j = std::max<int64_t>(cell_start_[cc], static_cast<int64_t>(i) + 1);
-                     j < cell_start_[cc + 1]; ++j) {
-                    Vec3 d = xi - pos[j];
-                    if (periodic_) d.y -= L_ * std::nearbyint(d.y * invL_);
-                    const double cut = rad[i] + rad[j] + skin;
-                    if (dot(d, d) < cut * cut) emit(static_cast<int32_t>(j));
-                }
-            }
+            const size_t col = static_cast<size_t>((ix * ny_ + iy) * nz_);
+            s.begin[s.runs] = cell_start_[col + z_lo];
+            s.end[s.runs] = cell_start_[col + z_hi + 1];
+            ++s.runs;
         }
     }
+    return s;
+}
+
+template <class RowDone>
+void CellGrid::for_rows(size_t a, size_t b, const Vec3* pos, const double* rad, double skin,
+                        std::vector<int32_t>& out, RowDone&& row_done) const {
+    if (a >= b) return;
+    // The cell of slot a, then walk the cells along with the slots (the sort made them
+    // contiguous); the stencil is the same for every particle of a cell.
+    const int64_t* cs = cell_start_.data();
+    const size_t ncell = cell_start_.size() - 1;
+    long c =
+        static_cast<long>(std::upper_bound(cs, cs + ncell + 1, static_cast<int64_t>(a)) - cs - 1);
+    Stencil st = stencil(c);
+    size_t cnt = out.size();
+    for (size_t i = a; i < b; ++i) {
+        if (static_cast<int64_t>(i) >= cs[c + 1]) {
+            while (static_cast<int64_t>(i) >= cs[c + 1]) ++c;
+            st = stencil(c);
+        }
+        const Vec3 xi = pos[i];
+        const double ri = rad[i];
+        const int64_t first = static_cast<int64_t>(i) + 1;
+        // Room for every candidate, so that each one is written and kept or overwritten
+        // without a branch on the test.
+        size_t bound = 0;
+        for (int k = 0; k < st.runs; ++k)
+            bound +=
+                static_cast<size_t>(std::max<int64_t>(st.end[k] - std::max(st.begin[k], first), 0));
+        if (cnt + bound > out.size()) out.resize(std::max(2 * out.size(), cnt + bound));
+        int32_t* o = out.data();
+        for (int k = 0; k < st.runs; ++k) {
+            for (int64_t j = std::max(st.begin[k], first); j < st.end[k]; ++j) {
+                Vec3 d = xi - pos[j];
+                if (periodic_) d.y -= L_ * std::nearbyint(d.y * invL_);
+                const double cut = ri + rad[j] + skin;
+                o[cnt] = static_cast<int32_t>(j);
+                cnt += dot(d, d) < cut * cut;
+            }
+        }
+        row_done(i, cnt);
+    }
+    out.resize(cnt);
 }
 
 }  // namespace bb::engine
