@@ -52,11 +52,13 @@ std::vector<int32_t> CellGrid::sort(const std::vector<int32_t>& keep, const Vec3
 
 void NeighborList::build(const CellGrid& grid, const Vec3* pos, const double* rad, size_t n,
                          double skin, const std::vector<int32_t>& perm, int nthreads) {
-    std::vector<int64_t> old_start = std::move(row_start_);
-    std::vector<int32_t> old_nbr = std::move(nbr_);
-    std::vector<Vec3> old_xi = std::move(xi_);
+    // The previous list becomes the old one, and the new one is filled into the buffers of the
+    // one before (their capacity kept: no allocation once the list has its size).
+    row_start_.swap(old_start_);
+    nbr_.swap(old_nbr_);
+    xi_.swap(old_xi_);
     fill_rows(grid, pos, rad, n, skin, nthreads);
-    carry_springs(old_start, old_nbr, old_xi, perm, nthreads);
+    carry_springs(old_start_, old_nbr_, old_xi_, perm, nthreads);
 }
 
 // One pass over the candidates: each thread fills the rows of a contiguous block of particles

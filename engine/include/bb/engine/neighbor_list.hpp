@@ -89,6 +89,9 @@ class NeighborList {
     std::vector<Vec3> xi_;
     // Scratch of the build, kept to spare allocations.
     std::vector<std::vector<int32_t>> block_nbr_;
+    std::vector<int64_t> old_start_;  // the previous build's list, during a build
+    std::vector<int32_t> old_nbr_;
+    std::vector<Vec3> old_xi_;
     std::vector<int32_t> inv_;
     size_t nbr_capacity_ = 0;
 };
