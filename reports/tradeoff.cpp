@@ -265,6 +265,24 @@ std::optional<double> realisation_scatter(const TradeStudy& study) {
     return s;
 }
 
+std::optional<WallSpread> same_work_wall_spread(const TradeStudy& study) {
+    std::optional<WallSpread> out;
+    const auto timed = [](const TradeRung& r) {
+        return r.done() && r.wall_time && *r.wall_time > 0 && r.particle_steps &&
+               *r.particle_steps > 0 && !r.wall_includes_packing;
+    };
+    for (const auto& a : study.rungs)
+        for (const auto& b : study.rungs) {
+            if (!timed(a) || !timed(b) || *a.particle_steps != *b.particle_steps ||
+                a.skin_diameters != b.skin_diameters || *a.wall_time <= *b.wall_time)
+                continue;
+            const double ratio = *a.wall_time / *b.wall_time;
+            if (!out || ratio > out->ratio)
+                out = WallSpread{ratio, a.name, b.name, *a.wall_time, *b.wall_time};
+        }
+    return out;
+}
+
 // ---- numbers as text ---------------------------------------------------------------------------
 
 std::string percent(std::optional<double> fraction, bool sign) {
@@ -399,11 +417,13 @@ json::Value tradeoff_plot_data(const TradeSet& set) {
                 {"on_front", std::find(front.begin(), front.end(), r.name) != front.end()}});
         }
         const auto scatter = realisation_scatter(s);
+        const auto spread = same_work_wall_spread(s);
         out.push_back(json::Object{
             {"case", s.case_name},
             {"reference", s.reference},
             {"front", fr},
             {"scatter_pct", scatter ? json::Value(100.0 * *scatter) : json::Value(nullptr)},
+            {"same_work_wall_ratio", spread ? json::Value(spread->ratio) : json::Value(nullptr)},
             {"rungs", rungs}});
     }
     return out;

@@ -77,6 +77,16 @@ std::vector<std::string> pareto_front(const TradeStudy& study);
 // has to exceed to mean something. nullopt without such rungs.
 std::optional<double> realisation_scatter(const TradeStudy& study);
 
+// The largest ratio of wall times between two done rungs that did the same work (equal
+// particle-steps at the same skin, neither timing its packing too): how much of a speed-up is
+// the load of the machine when each rung ran, not its settings. nullopt without such a pair.
+struct WallSpread {
+    double ratio = 1;
+    std::string slow, fast;  // the two rungs
+    double slow_wall = 0, fast_wall = 0;
+};
+std::optional<WallSpread> same_work_wall_spread(const TradeStudy& study);
+
 // A relative error as a percentage: signed ("+5.2 %", "-0.35 %", "0 %") or not ("5.2 %");
 // one decimal from 1 % to 100 %, two below 1 %, none from 100 %. "—" when absent.
 std::string percent(std::optional<double> fraction, bool sign = true);

@@ -239,6 +239,15 @@ std::string front_sentence(const TradeStudy& s) {
             " Seed-to-seed scatter (realisation rungs): max headline difference from the same "
             "settings with the first seed, " +
             percent(sc, false) + "; smaller errors do not distinguish settings.";
+    if (auto w = same_work_wall_spread(s)) {
+        char nums[96];
+        std::snprintf(nums, sizeof nums, "%.0f s and %.0f s, %.1fx apart", w->slow_wall,
+                      w->fast_wall, w->ratio);
+        out += " Wall times are the machine's too: " + w->slow + " and " + w->fast +
+               " did the same work (equal particle-steps and skin) in " + nums +
+               ", so speed-ups (and the front's order) within that factor do not tell settings "
+               "apart.";
+    }
     return out;
 }
 

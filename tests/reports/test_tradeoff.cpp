@@ -321,6 +321,35 @@ TEST(ReportTradeoff, ParetoFrontRules) {
     EXPECT_DOUBLE_EQ(*bb::report::realisation_scatter(s), 0.02);
 }
 
+TEST(ReportTradeoff, SameWorkWallSpreadComparesOnlyRungsThatDidTheSameWork) {
+    bb::report::TradeStudy s;
+    auto add = [&](const std::string& n, double steps, double skin, double wall) {
+        bb::report::TradeRung r;
+        r.name = n;
+        r.ladder = "young";
+        r.status = "done";
+        r.particle_steps = steps;
+        r.skin_diameters = skin;
+        r.wall_time = wall;
+        s.rungs.push_back(r);
+        return &s.rungs.back();
+    };
+    EXPECT_FALSE(bb::report::same_work_wall_spread(s).has_value());
+    add("slow", 4.81e8, 0.1, 387);
+    add("other-work", 4.80e8, 0.1, 10);  // another packing: other work
+    add("other-skin", 4.81e8, 0.4, 5);   // the same steps, but another neighbour cost
+    add("packing", 4.81e8, 0.1, 1)->wall_includes_packing = true;  // its wall is not the run's
+    add("failed", 4.81e8, 0.1, 2)->status = "failed";
+    EXPECT_FALSE(bb::report::same_work_wall_spread(s).has_value());
+    add("mid", 4.81e8, 0.1, 100);
+    add("fast", 4.81e8, 0.1, 57);
+    const auto w = bb::report::same_work_wall_spread(s);
+    ASSERT_TRUE(w.has_value());
+    EXPECT_EQ(w->slow, "slow");
+    EXPECT_EQ(w->fast, "fast");
+    EXPECT_DOUBLE_EQ(w->ratio, 387.0 / 57.0);
+}
+
 TEST(ReportTradeoff, PercentAndTimesFormats) {
     using bb::report::percent;
     EXPECT_EQ(percent(0.052), "+5.2 %");
