@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libceres-dev libhdf5-dev hdf5-tools libcli11-dev libgtest-dev libgmock-dev
-  nlohmann-json3-dev libfmt-dev
+  nlohmann-json3-dev libfmt-dev libboost-math-dev
   python3 python3-matplotlib python3-h5py python3-numpy
   chromium slurm-wlm munge
 )
