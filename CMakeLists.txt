@@ -25,6 +25,7 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Boost 1.74 REQUIRED CONFIG)  # Boost.Math quantiles (header-only)
 
 # The source tree's reference_tables/ is where the published numbers live; the program finds it
 # through this build-time definition unless --reference-dir or BAFFLEBENCH_REFERENCE_DIR says otherwise.

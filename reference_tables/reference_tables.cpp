@@ -28,6 +28,17 @@ std::string reference_dir(const std::string& override_dir) {
     return dir;
 }
 
+double printed_step(const std::string& raw) {
+    const auto b = raw.find_first_not_of(" \t"), e = raw.find_last_not_of(" \t");
+    const std::string text = b == std::string::npos ? std::string() : raw.substr(b, e - b + 1);
+    if (text.empty() || text.find_first_of("eE") != std::string::npos)
+        return std::numeric_limits<double>::quiet_NaN();
+    const auto dot = text.find('.');
+    if (dot == std::string::npos) return 1.0;
+    const size_t decimals = text.size() - dot - 1;
+    return std::pow(10.0, -static_cast<double>(decimals));
+}
+
 std::vector<Row> load(const std::string& file_name, const std::string& dir) {
     const std::string path = (std::filesystem::path(dir) / file_name).string();
     csv::Table t = csv::read_file(path);
@@ -46,6 +57,7 @@ std::vector<Row> load(const std::string& file_name, const std::string& dir) {
         r.diameter_mm = t.number_or(i, "diameter_mm", nan);
         r.slope_deg = t.number_or(i, "slope_deg", nan);
         r.value = t.number(i, "value");
+        r.printed_step = printed_step(t.field(i, "value"));
         r.file = path;
         r.line = t.line_of_row[i];
         if (r.quantity.empty())

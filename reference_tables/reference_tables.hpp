@@ -18,6 +18,9 @@ struct Row {
     double diameter_mm = std::numeric_limits<double>::quiet_NaN();
     double slope_deg = std::numeric_limits<double>::quiet_NaN();
     double value = std::numeric_limits<double>::quiet_NaN();
+    // The unit of the value's last printed digit ("2.68" -> 0.01, "86" -> 1); NaN when the text
+    // is in exponent form.
+    double printed_step = std::numeric_limits<double>::quiet_NaN();
     std::string file;  // CSV path and line, for messages
     int line = 0;
 };
@@ -28,6 +31,10 @@ const std::vector<std::string>& table_files();
 // The reference_tables/ folder: `override` if non-empty, else $BAFFLEBENCH_REFERENCE_DIR, else
 // the source tree's folder recorded at build time. Throws bb::UserError if it does not exist.
 std::string reference_dir(const std::string& override_dir = "");
+
+// The unit of the last printed digit of a number's text ("2.68" -> 0.01, "86" -> 1, "0.10" ->
+// 0.01); NaN for exponent forms.
+double printed_step(const std::string& text);
 
 // Reads one table file (name relative to `dir`); throws bb::UserError on a malformed row.
 std::vector<Row> load(const std::string& file_name, const std::string& dir);

@@ -1,12 +1,18 @@
 // `bafflebench report`: the comparison report a referee opens (reads files only).
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "catalog.hpp"
 #include "cli/checks.hpp"
 #include "io/error.hpp"
+#include "io/json.hpp"
+#include "noise.hpp"
+#include "reference_tables.hpp"
 #include "report.hpp"
+#include "summary_stats.hpp"
 
 namespace bb {
 namespace {
@@ -30,7 +36,86 @@ void fail_on_unusable_results(const std::string& results_dir, const report::Outc
 }
 }  // namespace
 
+// `bafflebench noise`: the noise model from seed replicas, or the noise verdicts of a diff.json.
+void register_noise_command(CLI::App& app) {
+    struct Opts {
+        std::vector<std::string> replicas;
+        std::string set = "noise", profile = "quick", out, verdicts, model;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* cmd = app.add_subcommand(
+        "noise",
+        "The noise model: the relative scatter of one run from packing-seed replicas of the "
+        "stratified set (experiments/noise/README.md); or, with --verdicts, the noise verdict of "
+        "each table cell of a written diff.json (never runs a simulation)");
+    cmd->add_option("--replica", o->replicas,
+                    "LABEL=PATH, repeatable: a replica of every case of the set, as a results "
+                    "folder or a reference cases.csv (e.g. seed1=reports/reference/cases.csv "
+                    "seed2=DIR2 seed3=DIR3)");
+    cmd->add_option("--set", o->set, "the case set (catalog.json)")->capture_default_str();
+    cmd->add_option("--profile", o->profile, "the fidelity profile the replicas ran at")
+        ->capture_default_str();
+    cmd->add_option("--out", o->out,
+                    "folder for noise_model.json and noise_model.txt (default: print the text)");
+    cmd->add_option("--verdicts", o->verdicts,
+                    "a diff.json: print its table cells' noise verdicts per quantity instead");
+    cmd->add_option(
+        "--model", o->model,
+        "with --verdicts: the noise model (default: experiments/noise/noise_model.json)");
+    cmd->callback([o] {
+        if (!o->verdicts.empty()) {
+            const std::string path = o->model.empty() ? report::noise::default_path() : o->model;
+            if (!std::filesystem::exists(path))
+                throw UserError("no noise model '" + path +
+                                "' (bafflebench noise --out writes one)");
+            const auto model = report::noise::from_json(json::parse_file(path), path);
+            const auto rows =
+                report::noise::rejudge_diff(o->verdicts, ref::reference_dir(), &model);
+            std::cout << "# Noise verdicts of " << o->verdicts
+                      << " against the noise model of the '" << model.profile << "' profile ("
+                      << path << ")\n"
+                      << report::noise::verdict_table_text(report::summary_stats(rows));
+            return;
+        }
+        if (o->replicas.size() < 2)
+            throw UserError("--replica: give at least two replicas (LABEL=PATH)");
+        std::vector<report::noise::ReplicaSource> src;
+        std::string made = "bafflebench noise --set " + o->set + " --profile " + o->profile;
+        for (const auto& r : o->replicas) {
+            const auto eq = r.find('=');
+            if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
+                throw UserError("--replica '" + r + "': expected LABEL=PATH");
+            const std::string label = r.substr(0, eq), path = r.substr(eq + 1);
+            if (!std::filesystem::exists(path))
+                throw UserError("--replica '" + r + "': no such file or folder '" + path + "'");
+            src.push_back({path, label + " (" +
+                                     (std::filesystem::path(path).extension() == ".csv"
+                                          ? path
+                                          : "results of sweep --set " + o->set + " --fidelity " +
+                                                o->profile + " --" + label) +
+                                     ")"});
+            made += " --replica " + label + "=" +
+                    (std::filesystem::path(path).extension() == ".csv" ? path : "DIR_" + label);
+        }
+        std::vector<std::string> names;
+        for (const auto& c : exp::case_set({o->set})) names.push_back(c.name);
+        const auto model = report::noise::build(src, names, o->profile, made);
+        const std::string text = report::noise::render_text(model);
+        if (o->out.empty()) {
+            std::cout << text;
+            return;
+        }
+        std::filesystem::create_directories(o->out);
+        const auto dir = std::filesystem::path(o->out);
+        json::write_file((dir / "noise_model.json").string(), report::noise::to_json(model));
+        std::ofstream((dir / "noise_model.txt").string()) << text;
+        std::cout << text << "wrote " << (dir / "noise_model.json").string() << ", "
+                  << (dir / "noise_model.txt").string() << "\n";
+    });
+}
+
 void register_report_commands(CLI::App& app) {
+    register_noise_command(app);
     auto opt = std::make_shared<report::Options>();
     auto* cmd = app.add_subcommand(
         "report",
@@ -49,6 +134,9 @@ void register_report_commands(CLI::App& app) {
                     "folder of committed trade-study copies <case>.json, read for the cases "
                     "<results>/tradeoff/<case>/tradeoff.json lacks (default: the source tree's "
                     "experiments/tradeoff)");
+    cmd->add_option("--noise", opt->noise_file,
+                    "noise model for the second verdict (default: experiments/noise/"
+                    "noise_model.json when it exists; 'none': no noise verdict)");
     cmd->add_flag("!--no-plots", opt->plots, "skip the matplotlib plots");
     cmd->callback([opt] {
         const report::Outcome out = report::run(*opt);

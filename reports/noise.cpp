@@ -1,0 +1,534 @@
+// The noise model and the noise verdict (noise.hpp).
+#include "noise.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/students_t.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "catalog.hpp"
+#include "io/csv.hpp"
+#include "io/error.hpp"
+
+namespace bb::report::noise {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double mean_of(const std::vector<double>& x) {
+    double s = 0;
+    for (double v : x) s += v;
+    return s / double(x.size());
+}
+
+// ℓ of the gamma model up to a constant: Σ k_c (−η_c − y_c e^{−η_c}).
+double loglik(const Eigen::VectorXd& k, const Eigen::VectorXd& y, const Eigen::VectorXd& eta) {
+    double l = 0;
+    for (Eigen::Index i = 0; i < y.size(); ++i) l += k[i] * (-eta[i] - y[i] * std::exp(-eta[i]));
+    return l;
+}
+}  // namespace
+
+// ---- statistics ---------------------------------------------------------------------------------
+
+std::optional<MeanInterval> t_interval(const std::vector<double>& x, double level) {
+    if (x.size() < 2) return std::nullopt;
+    MeanInterval m;
+    m.n = int(x.size());
+    m.mean = mean_of(x);
+    double ss = 0;
+    for (double v : x) ss += (v - m.mean) * (v - m.mean);
+    m.sd = std::sqrt(ss / double(m.n - 1));
+    const boost::math::students_t t(double(m.n - 1));
+    const double q = boost::math::quantile(t, 1 - (1 - level) / 2);
+    const double half = q * m.sd / std::sqrt(double(m.n));
+    m.low = m.mean - half, m.high = m.mean + half;
+    return m;
+}
+
+std::optional<double> Replicas::rel_variance() const {
+    if (values.size() < 2) return std::nullopt;
+    const double m = mean_of(values);
+    if (m == 0 || !std::isfinite(m)) return std::nullopt;
+    double ss = 0;
+    for (double v : values) ss += (v - m) * (v - m);
+    return ss / (double(values.size() - 1) * m * m);
+}
+
+std::optional<Pooled> pooled_sigma(const std::vector<Replicas>& groups, double level) {
+    double num = 0;
+    Pooled p;
+    for (const auto& g : groups)
+        if (const auto s2 = g.rel_variance()) {
+            num += g.dof() * *s2;
+            p.dof += g.dof();
+            ++p.groups;
+        }
+    if (p.dof == 0) return std::nullopt;
+    p.sigma = std::sqrt(num / p.dof);
+    const boost::math::chi_squared chi(p.dof);
+    const double a = 1 - level;
+    p.low = p.sigma * std::sqrt(p.dof / boost::math::quantile(chi, 1 - a / 2));
+    p.high = p.sigma * std::sqrt(p.dof / boost::math::quantile(chi, a / 2));
+    return p;
+}
+
+double TrendFit::sigma_at(double delta_m, double slope_deg) const {
+    return std::sqrt(std::exp(a + b_log_delta * (std::log(delta_m) - mean_log_delta) +
+                              c_slope * (slope_deg - mean_slope)));
+}
+
+std::optional<TrendFit> fit_trend(const std::vector<Replicas>& groups) {
+    std::vector<const Replicas*> use;
+    std::vector<double> s2;
+    for (const auto& g : groups)
+        if (const auto v = g.rel_variance()) use.push_back(&g), s2.push_back(*v);
+    const Eigen::Index n = Eigen::Index(use.size());
+    if (n < 5) return std::nullopt;  // three coefficients need some freedom left
+    Eigen::VectorXd k(n), y(n);
+    double kw = 0, ld = 0, sl = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+        k[i] = use[size_t(i)]->dof() / 2.0, y[i] = s2[size_t(i)];
+        kw += k[i], ld += k[i] * use[size_t(i)]->log_delta, sl += k[i] * use[size_t(i)]->slope_deg;
+    }
+    TrendFit f;
+    f.groups = int(n);
+    f.mean_log_delta = ld / kw, f.mean_slope = sl / kw;
+    Eigen::MatrixXd X(n, 3);
+    for (Eigen::Index i = 0; i < n; ++i)
+        X.row(i) << 1.0, use[size_t(i)]->log_delta - f.mean_log_delta,
+            use[size_t(i)]->slope_deg - f.mean_slope;
+    // The constant model's MLE is the weighted mean of s², the pooled variance.
+    const double mu0 = (k.array() * y.array()).sum() / kw;
+    if (!(mu0 > 0)) return std::nullopt;
+    const double l0 = loglik(k, y, Eigen::VectorXd::Constant(n, std::log(mu0)));
+    // Fisher scoring; the information XᵀKX does not depend on β under the log link.
+    const Eigen::MatrixXd info = X.transpose() * k.asDiagonal() * X;
+    const Eigen::LDLT<Eigen::MatrixXd> solve(info);
+    if (solve.info() != Eigen::Success) return std::nullopt;
+    Eigen::Vector3d beta(std::log(mu0), 0, 0);
+    for (int it = 0; it < 200; ++it) {
+        const Eigen::VectorXd eta = X * beta;
+        Eigen::VectorXd r(n);
+        for (Eigen::Index i = 0; i < n; ++i) r[i] = k[i] * (y[i] * std::exp(-eta[i]) - 1);
+        const Eigen::Vector3d step = solve.solve(X.transpose() * r);
+        beta += step;
+        if (step.cwiseAbs().maxCoeff() < 1e-12) break;
+    }
+    const Eigen::MatrixXd cov = solve.solve(Eigen::MatrixXd::Identity(3, 3));
+    f.a = beta[0], f.b_log_delta = beta[1], f.c_slope = beta[2];
+    f.se_b = std::sqrt(cov(1, 1)), f.se_c = std::sqrt(cov(2, 2));
+    f.lr = std::max(0.0, 2 * (loglik(k, y, X * beta) - l0));
+    f.p = boost::math::cdf(boost::math::complement(boost::math::chi_squared(2), f.lr));
+    f.keep = f.p < 0.05;
+    return f;
+}
+
+// ---- the model --------------------------------------------------------------------------------
+
+double MetricNoise::sigma_for(double delta_m, double slope_deg) const {
+    if (trend && trend->keep) return trend->sigma_at(delta_m, slope_deg);
+    return pooled.sigma;
+}
+
+const MetricNoise* Model::find(const std::string& variant, const std::string& metric) const {
+    for (const auto& m : metrics)
+        if (m.variant == variant && m.metric == metric) return &m;
+    return nullptr;
+}
+
+namespace {
+
+std::string variant_of(const std::string& case_name) {
+    return case_name.substr(case_name.rfind('-') + 1);
+}
+
+bool is_cases_csv(const std::string& path) { return fs::path(path).extension() == ".csv"; }
+
+// The compared metric columns of a cases.csv: those after its run columns.
+std::vector<std::string> metric_columns(const csv::Table& t) {
+    const auto start = std::find(t.header.begin(), t.header.end(), "end_reason");
+    if (start == t.header.end())
+        throw UserError(t.source +
+                        ": no end_reason column: not a cases table (bafflebench "
+                        "reference writes one)");
+    return {start + 1, t.header.end()};
+}
+
+struct SourceValues {
+    std::map<std::string, std::map<std::string, double>> by_case;  // case -> metric -> value
+    std::set<std::string> revisions, profiles;
+};
+
+SourceValues read_source(const ReplicaSource& s, const std::vector<std::string>& cases,
+                         const std::vector<std::string>& metrics) {
+    SourceValues out;
+    if (is_cases_csv(s.path)) {
+        const csv::Table t = csv::read_file(s.path);
+        for (size_t i = 0; i < t.size(); ++i) {
+            const std::string name = t.field(i, "case");
+            if (std::find(cases.begin(), cases.end(), name) == cases.end()) continue;
+            if (t.has_column("state") && t.field(i, "state") != "current") continue;
+            if (t.has_column("git_revision")) out.revisions.insert(t.field(i, "git_revision"));
+            if (t.has_column("fidelity")) out.profiles.insert(t.field(i, "fidelity"));
+            for (const auto& m : metrics)
+                if (t.has_column(m)) {
+                    const double v = t.number_or(i, m, kNaN);
+                    if (std::isfinite(v)) out.by_case[name][m] = v;
+                }
+        }
+        return out;
+    }
+    if (!fs::is_directory(s.path))
+        throw UserError("replica source '" + s.path + "' is neither a cases.csv nor a folder");
+    for (const auto& name : cases) {
+        const CaseData c = read_case(s.path, name);
+        if (!c.ok()) continue;
+        if (auto it = c.root_strings.find("git_revision"); it != c.root_strings.end())
+            out.revisions.insert(it->second);
+        if (auto it = c.root_strings.find("fidelity"); it != c.root_strings.end())
+            out.profiles.insert(it->second);
+        for (const auto& m : metrics)
+            if (const auto v = c.get(m)) out.by_case[name][m] = *v;
+    }
+    return out;
+}
+
+std::string join(const std::set<std::string>& s) {
+    std::string o;
+    for (const auto& x : s) o += (o.empty() ? "" : ", ") + x;
+    return o;
+}
+
+json::Value pooled_json(const Pooled& p) {
+    return json::Object{{"sigma", p.sigma},
+                        {"ci_low", p.low},
+                        {"ci_high", p.high},
+                        {"dof", p.dof},
+                        {"groups", p.groups}};
+}
+
+}  // namespace
+
+Model build(const std::vector<ReplicaSource>& sources, const std::vector<std::string>& cases,
+            const std::string& profile, const std::string& made_with) {
+    Model m;
+    m.profile = profile;
+    m.made_with = made_with;
+    std::vector<std::string> metrics;
+    for (const auto& s : sources)
+        if (is_cases_csv(s.path)) {
+            metrics = metric_columns(csv::read_file(s.path));
+            break;
+        }
+    if (metrics.empty())
+        throw UserError("no cases.csv among the replica sources: its columns name the metrics");
+    std::vector<SourceValues> vals;
+    std::set<std::string> revisions;
+    for (const auto& s : sources) {
+        vals.push_back(read_source(s, cases, metrics));
+        m.replicas.push_back(s.label.empty() ? s.path : s.label);
+        for (const auto& p : vals.back().profiles)
+            if (p != profile)
+                throw UserError("replica source '" + s.path + "' holds runs at profile '" + p +
+                                "', not '" + profile + "'");
+        revisions.insert(vals.back().revisions.begin(), vals.back().revisions.end());
+    }
+    m.engine = join(revisions);
+    for (const std::string variant : {"free", "baffle"})
+        for (const auto& metric : metrics) {
+            MetricNoise mn;
+            mn.variant = variant, mn.metric = metric;
+            for (const auto& name : cases) {
+                if (variant_of(name) != variant) continue;
+                Replicas g;
+                g.case_name = name;
+                const exp::Case& c = exp::find_case(name);
+                g.log_delta = std::log(c.mean_diameter());
+                g.slope_deg = c.slope_deg;
+                for (const auto& v : vals) {
+                    const auto ci = v.by_case.find(name);
+                    if (ci == v.by_case.end()) continue;
+                    if (const auto mi = ci->second.find(metric); mi != ci->second.end())
+                        g.values.push_back(mi->second);
+                }
+                if (g.values.size() >= 2) mn.groups.push_back(g);
+            }
+            const auto p = pooled_sigma(mn.groups);
+            if (!p) continue;
+            mn.pooled = *p;
+            mn.trend = fit_trend(mn.groups);
+            m.metrics.push_back(mn);
+        }
+    return m;
+}
+
+json::Value to_json(const Model& m) {
+    json::Array metrics;
+    for (const auto& mn : m.metrics) {
+        json::Array groups;
+        for (const auto& g : mn.groups) {
+            json::Array v;
+            for (double x : g.values) v.push_back(x);
+            groups.push_back(json::Object{{"case", g.case_name},
+                                          {"values", v},
+                                          {"log_delta", g.log_delta},
+                                          {"slope_deg", g.slope_deg}});
+        }
+        json::Object o{{"variant", mn.variant},
+                       {"metric", mn.metric},
+                       {"pooled", pooled_json(mn.pooled)},
+                       {"groups", groups}};
+        if (mn.trend) {
+            const auto& t = *mn.trend;
+            o["trend"] = json::Object{{"a", t.a},
+                                      {"b_log_delta", t.b_log_delta},
+                                      {"c_slope_per_deg", t.c_slope},
+                                      {"se_b", t.se_b},
+                                      {"se_c", t.se_c},
+                                      {"mean_log_delta", t.mean_log_delta},
+                                      {"mean_slope_deg", t.mean_slope},
+                                      {"lr", t.lr},
+                                      {"p", t.p},
+                                      {"kept", t.keep},
+                                      {"groups", t.groups}};
+        }
+        metrics.push_back(o);
+    }
+    json::Array reps;
+    for (const auto& r : m.replicas) reps.push_back(r);
+    return json::Object{
+        {"_comment",
+         "Relative scatter of one run, from packing-seed replicas of the stratified set "
+         "(experiments/noise/README.md). sigma is the pooled relative standard deviation of one "
+         "run with its 95 % chi-square interval; trend is the gamma GLM of the per-case "
+         "variances on ln(delta) and slope, kept only when its likelihood-ratio p < 0.05. "
+         "Regenerate with made_with; a test fails when the replicas it was made of have moved."},
+        {"profile", m.profile},
+        {"replicas", reps},
+        {"engine", m.engine},
+        {"made_with", m.made_with},
+        {"metrics", metrics}};
+}
+
+Model from_json(const json::Value& v, const std::string& source_name) {
+    Model m;
+    m.profile = v.at("profile").string(source_name + ": profile");
+    m.engine = v.get("engine", "");
+    m.made_with = v.get("made_with", "");
+    for (const auto& r : v.at("replicas").array(source_name + ": replicas"))
+        m.replicas.push_back(r.string());
+    for (const auto& o : v.at("metrics").array(source_name + ": metrics")) {
+        MetricNoise mn;
+        mn.variant = o.at("variant").string();
+        mn.metric = o.at("metric").string();
+        const auto& p = o.at("pooled");
+        mn.pooled.sigma = p.at("sigma").number(source_name + ": pooled.sigma");
+        mn.pooled.low = p.get("ci_low", kNaN), mn.pooled.high = p.get("ci_high", kNaN);
+        mn.pooled.dof = int(p.get("dof", 0.0)), mn.pooled.groups = int(p.get("groups", 0.0));
+        if (!(mn.pooled.sigma >= 0) || !std::isfinite(mn.pooled.sigma))
+            throw UserError(source_name + ": " + mn.metric + " has no finite sigma");
+        for (const auto& g : o.at("groups").array()) {
+            Replicas r;
+            r.case_name = g.at("case").string();
+            for (const auto& x : g.at("values").array()) r.values.push_back(x.number());
+            r.log_delta = g.get("log_delta", kNaN), r.slope_deg = g.get("slope_deg", kNaN);
+            mn.groups.push_back(r);
+        }
+        if (o.has("trend")) {
+            const auto& t = o.at("trend");
+            TrendFit f;
+            f.a = t.at("a").number(), f.b_log_delta = t.at("b_log_delta").number();
+            f.c_slope = t.at("c_slope_per_deg").number();
+            f.se_b = t.get("se_b", kNaN), f.se_c = t.get("se_c", kNaN);
+            f.mean_log_delta = t.at("mean_log_delta").number();
+            f.mean_slope = t.at("mean_slope_deg").number();
+            f.lr = t.get("lr", kNaN), f.p = t.get("p", kNaN);
+            f.keep = t.get_bool("kept", false), f.groups = int(t.get("groups", 0.0));
+            mn.trend = f;
+        }
+        m.metrics.push_back(mn);
+    }
+    return m;
+}
+
+std::string default_path() {
+    return (fs::path(exp::experiments_dir()) / "noise" / "noise_model.json").string();
+}
+
+std::optional<Model> load_default() {
+    const std::string p = default_path();
+    if (!fs::exists(p)) return std::nullopt;
+    return from_json(json::parse_file(p), p);
+}
+
+std::string render_text(const Model& m) {
+    std::string t;
+    char line[512];
+    t += "# Noise model: relative scatter of one run at the '" + m.profile + "' profile\n";
+    t += "# replicas: ";
+    for (size_t i = 0; i < m.replicas.size(); ++i) t += (i ? "; " : "") + m.replicas[i];
+    t += "\n# runs of: " + m.engine + "\n# made with: " + m.made_with + "\n#\n";
+    t += "# sigma: pooled relative sd of one run, 95 % chi-square interval, over `groups` cases\n";
+    t += "# (dof = sum of replicas - 1). trend: ln sigma_c^2 = a + b (ln delta - mean) + c (slope "
+         "- mean),\n# gamma GLM; LR against the constant model, chi2(2); kept when p < 0.05.\n";
+    t += "# sigma(7 mm, 25°) and sigma(16 mm, 45°): the trend at two corners of the envelope.\n#\n";
+    std::snprintf(line, sizeof line, "%-7s %-26s %6s %4s %8s %19s %9s %9s %7s %6s %5s %8s %8s\n",
+                  "variant", "metric", "groups", "dof", "sigma", "95% CI", "b", "c/deg", "LR", "p",
+                  "kept", "s(7,25)", "s(16,45)");
+    t += line;
+    for (const auto& mn : m.metrics) {
+        std::string b = "-", c = "-", lr = "-", p = "-", kept = "-", lo = "-", hi = "-";
+        if (mn.trend) {
+            const auto& f = *mn.trend;
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%+.2f", f.b_log_delta), b = buf;
+            std::snprintf(buf, sizeof buf, "%+.3f", f.c_slope), c = buf;
+            std::snprintf(buf, sizeof buf, "%.2f", f.lr), lr = buf;
+            std::snprintf(buf, sizeof buf, "%.3f", f.p), p = buf;
+            kept = f.keep ? "yes" : "no";
+            std::snprintf(buf, sizeof buf, "%.2f%%", 100 * f.sigma_at(0.007, 25)), lo = buf;
+            std::snprintf(buf, sizeof buf, "%.2f%%", 100 * f.sigma_at(0.016, 45)), hi = buf;
+        }
+        char ci[64];
+        std::snprintf(ci, sizeof ci, "[%.2f, %.2f] %%", 100 * mn.pooled.low, 100 * mn.pooled.high);
+        std::snprintf(line, sizeof line,
+                      "%-7s %-26s %6d %4d %7.2f%% %19s %9s %9s %7s %6s %5s %8s %8s\n",
+                      mn.variant.c_str(), mn.metric.c_str(), mn.pooled.groups, mn.pooled.dof,
+                      100 * mn.pooled.sigma, ci, b.c_str(), c.c_str(), lr.c_str(), p.c_str(),
+                      kept.c_str(), lo.c_str(), hi.c_str());
+        t += line;
+    }
+    return t;
+}
+
+// ---- verdicts ---------------------------------------------------------------------------------
+
+std::pair<std::string, std::string> row_metric(const Row& row) {
+    return {variant_of(row.case_name), row.metric};
+}
+
+void judge_noise(std::vector<Row>& rows, const Model* model) {
+    for (auto& r : rows) {
+        if (r.group.rfind("Table ", 0) != 0) continue;
+        if (r.status != status::kPass && r.status != status::kFail) continue;
+        if (!r.ours || !r.published || *r.published == 0) continue;
+        const auto [variant, metric] = row_metric(r);
+        const MetricNoise* mn = model ? model->find(variant, metric) : nullptr;
+        if (!mn) {
+            r.noise_verdict = kNoModel;
+            continue;
+        }
+        const exp::Case& c = exp::find_case(r.case_name);
+        const double sigma = mn->sigma_for(c.mean_diameter(), c.slope_deg);
+        const double pub = *r.published;
+        const double round_rel = r.published_step && std::isfinite(*r.published_step)
+                                     ? *r.published_step / std::sqrt(12.0) / std::fabs(pub)
+                                     : 0.0;
+        const double sd = std::sqrt(2 * sigma * sigma + round_rel * round_rel);
+        const double d = (*r.ours - pub) / std::fabs(pub);
+        r.sigma = sigma;
+        r.sigma_d = sd;
+        r.z = sd > 0 ? d / sd : (d == 0 ? 0.0 : std::copysign(INFINITY, d));
+        r.noise_verdict = std::fabs(*r.z) <= 2 ? kConsistent : kDiffers;
+    }
+}
+
+}  // namespace bb::report::noise
+
+namespace bb::report::noise {
+
+std::string quantity_verdict(const ErrorStats& s) {
+    if (s.noise_judged == 0) return "not judged (no noise model)";
+    if (!s.mean || !s.ci_low || !s.ci_high) return "not judged (fewer than two cells)";
+    if (*s.ci_low > 0 || *s.ci_high < 0) return "differs";
+    if (s.tolerance_rel && *s.ci_low >= -*s.tolerance_rel && *s.ci_high <= *s.tolerance_rel)
+        return "reproduces";
+    return "cannot decide";
+}
+
+std::vector<Row> rejudge_diff(const std::string& diff_json, const std::string& reference_dir,
+                              const Model* model) {
+    const json::Value d = json::parse_file(diff_json);
+    std::map<std::string, double> ours;
+    for (const auto& r : d.at("rows").array(diff_json + ": rows")) {
+        if (!r.has("ours") || !r.at("ours").is_number()) continue;
+        ours[r.at("key").string()] = r.at("ours").number();
+    }
+    const auto tolerances = read_csv_records((fs::path(reference_dir) / "tolerances.csv").string());
+    std::vector<Row> rows = table_rows(reference_dir, {}, tolerances);
+    for (auto& r : rows) {
+        const auto it = ours.find(r.key);
+        if (it == ours.end()) continue;
+        r.ours = it->second;
+        r.note.clear();
+        judge(r, find_tolerance(tolerances, r.source, r.quantity.substr(0, r.quantity.find(' '))));
+    }
+    judge_noise(rows, model);
+    return rows;
+}
+
+namespace {
+std::string pct(std::optional<double> v, const char* f = "%+.1f") {
+    if (!v || !std::isfinite(*v)) return "-";
+    char b[32];
+    std::snprintf(b, sizeof b, f, 100 * *v);
+    return b;
+}
+std::string ci_text(const ErrorStats& s) {
+    if (!s.mean) return "-";
+    return pct(s.mean) + " % [" + pct(s.ci_low) + ", " + pct(s.ci_high) + "]";
+}
+std::string words(const ErrorStats& s) {
+    const std::string v = quantity_verdict(s);
+    if (v == "differs") return "differs by " + pct(s.mean) + " %";
+    if (v == "reproduces")
+        return "reproduces (mean offset within ±" + pct(s.tolerance_rel, "%.1f") + " %)";
+    if (v == "cannot decide")
+        return "cannot decide (interval wider than ±" + pct(s.tolerance_rel, "%.1f") + " %)";
+    return v;
+}
+}  // namespace
+
+std::string verdict_table_text(const std::vector<ErrorStats>& stats) {
+    std::string t;
+    char line[400];
+    std::snprintf(line, sizeof line, "%-8s %-16s %5s %12s %10s %26s %s\n", "table", "quantity",
+                  "cells", "consistent", "sigma_d", "mean offset [95% CI]", "verdict (at quick)");
+    t += line;
+    for (const auto& s : stats) {
+        const std::string cons =
+            s.noise_judged ? std::to_string(s.consistent) + " of " + std::to_string(s.noise_judged)
+                           : "-";
+        std::snprintf(line, sizeof line, "%-8s %-16s %5d %12s %9s%% %26s %s\n", s.group.c_str(),
+                      s.quantity.c_str(), s.compared, cons.c_str(),
+                      pct(s.sigma_d_median, "%.1f").c_str(), ci_text(s).c_str(), words(s).c_str());
+        t += line;
+    }
+    return t;
+}
+
+std::string verdict_table_markdown(const std::vector<ErrorStats>& stats) {
+    std::string t =
+        "| table | quantity | cells | consistent at 2σ | typical σ_d | mean offset [95 % CI] | "
+        "quick's bias against paper fidelity | offset at paper fidelity | verdict (at our "
+        "profile) |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& s : stats) {
+        const std::string cons =
+            s.noise_judged ? std::to_string(s.consistent) + " of " + std::to_string(s.noise_judged)
+                           : "—";
+        t += "| " + s.group + " | " + s.quantity + " | " + std::to_string(s.compared) + " | " +
+             cons + " | " + (s.sigma_d_median ? pct(s.sigma_d_median, "%.1f") + " %" : "—") +
+             " | " + ci_text(s) + " | not measured yet | — | " + words(s) + " |\n";
+    }
+    return t;
+}
+
+}  // namespace bb::report::noise

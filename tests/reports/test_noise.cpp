@@ -1,0 +1,325 @@
+// The noise model's statistics against hand computations, and the noise verdict on fixtures of
+// known truth: a perfect reproduction plus the noise the rule assumes, and the same with one
+// quantity biased (reference_tables/README.md, "The second verdict").
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <set>
+
+#include "catalog.hpp"
+#include "io/csv.hpp"
+#include "io/json.hpp"
+#include "noise.hpp"
+#include "reference_tables.hpp"
+#include "report.hpp"
+#include "summary_stats.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace nz = bb::report::noise;
+using bb::report::Row;
+
+nz::Replicas group(std::vector<double> v, double delta_m = 0.01, double slope = 35) {
+    nz::Replicas r;
+    r.case_name = "mono-d10-a35-free";
+    r.values = std::move(v);
+    r.log_delta = std::log(delta_m);
+    r.slope_deg = slope;
+    return r;
+}
+
+TEST(NoiseStats, StudentTIntervalOfFourValues) {
+    // mean 2.5, s = √(5/3) = 1.2909944, t(0.975, 3) = 3.1824463: half-width t s / 2 = 2.0542603.
+    const auto m = nz::t_interval({1, 2, 3, 4});
+    ASSERT_TRUE(m);
+    EXPECT_EQ(m->n, 4);
+    EXPECT_NEAR(m->mean, 2.5, 1e-12);
+    EXPECT_NEAR(m->sd, 1.2909944487, 1e-9);
+    EXPECT_NEAR(m->low, 2.5 - 2.0542603, 1e-6);
+    EXPECT_NEAR(m->high, 2.5 + 2.0542603, 1e-6);
+    EXPECT_FALSE(nz::t_interval({1.0}));
+}
+
+TEST(NoiseStats, RelativeVarianceOfOneCase) {
+    // {9, 10, 11}: Σ(x − x̄)² = 2 over (n − 1) x̄² = 200: 0.01, a relative σ of 10 %.
+    EXPECT_NEAR(*group({9, 10, 11}).rel_variance(), 0.01, 1e-15);
+    EXPECT_FALSE(group({5}).rel_variance());
+    EXPECT_FALSE(group({-1, 1}).rel_variance());  // zero mean: no relative scatter
+}
+
+TEST(NoiseStats, PooledSigmaWeightsByDegreesOfFreedomAndHasItsChiSquareInterval) {
+    // {9,10,11}: s² 0.01, ν 2; {18,20,22,20}: Σ 8 / (3 · 400) = 1/150, ν 3.
+    // Pooled: (2 · 0.01 + 3/150) / 5 = 0.008, σ = 0.0894427. χ²(0.975, 5) = 12.832502,
+    // χ²(0.025, 5) = 0.8312116: σ √(5/12.8325) = 0.0558308, σ √(5/0.83121) = 0.2193685.
+    const auto p = nz::pooled_sigma({group({9, 10, 11}), group({18, 20, 22, 20})});
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p->dof, 5);
+    EXPECT_EQ(p->groups, 2);
+    EXPECT_NEAR(p->sigma, std::sqrt(0.008), 1e-12);
+    EXPECT_NEAR(p->low, 0.0558308, 2e-7);
+    EXPECT_NEAR(p->high, 0.2193685, 2e-7);
+}
+
+// Per-case variances exactly on a trend in ln δ and slope: the MLE is the trend itself.
+TEST(NoiseStats, TrendFitRecoversAnExactTrendAndRejectsTheConstantModel) {
+    std::vector<nz::Replicas> g;
+    // Strong enough that twelve cases of two degrees of freedom each reject the constant model.
+    const double a = std::log(0.01), b = -4, c = 0.12;
+    const double deltas[] = {0.007, 0.008, 0.010, 0.0125, 0.014, 0.016};
+    const double slopes[] = {25, 30, 35, 40, 45};
+    // Mean ln δ and mean slope over the design below (equal weights): subtract them ourselves.
+    std::vector<std::pair<double, double>> cells;
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 5; ++j)
+            if ((j - i + 10) % 5 == 0 || (j - i + 10) % 5 == 2)
+                cells.push_back({deltas[i], slopes[j]});
+    double ml = 0, ms = 0;
+    for (auto [d, s] : cells) ml += std::log(d), ms += s;
+    ml /= double(cells.size()), ms /= double(cells.size());
+    for (auto [d, s] : cells) {
+        const double var = std::exp(a + b * (std::log(d) - ml) + c * (s - ms));
+        // Three replicas with s² = var exactly: x̄ ± √(3 var / 2)·x̄... use {1−h, 1, 1+h}:
+        // s² = 2h² / 2 = h².
+        const double h = std::sqrt(var);
+        g.push_back(group({1 - h, 1, 1 + h}, d, s));
+    }
+    const auto f = nz::fit_trend(g);
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->groups, 12);
+    EXPECT_NEAR(f->mean_log_delta, ml, 1e-12);
+    EXPECT_NEAR(f->mean_slope, ms, 1e-12);
+    EXPECT_NEAR(f->a, a, 1e-9);
+    EXPECT_NEAR(f->b_log_delta, b, 1e-9);
+    EXPECT_NEAR(f->c_slope, c, 1e-9);
+    // ℓ = Σ k (−ln μ − y/μ), k = 1: at the exact fit y = μ; the constant model μ0 = mean y.
+    double l1 = 0, l0 = 0, mu0 = 0;
+    for (const auto& r : g) mu0 += *r.rel_variance();
+    mu0 /= double(g.size());
+    for (const auto& r : g) {
+        const double y = *r.rel_variance();
+        l1 += -std::log(y) - 1;
+        l0 += -std::log(mu0) - y / mu0;
+    }
+    EXPECT_NEAR(f->lr, 2 * (l1 - l0), 1e-8);
+    EXPECT_TRUE(f->keep);
+    EXPECT_NEAR(f->sigma_at(0.007, 25),
+                std::sqrt(std::exp(a + b * (std::log(0.007) - ml) + c * (25 - ms))), 1e-12);
+}
+
+TEST(NoiseStats, EqualVariancesKeepThePooledModel) {
+    std::vector<nz::Replicas> g;
+    for (double d : {0.007, 0.008, 0.010, 0.0125, 0.014, 0.016})
+        for (double s : {25.0, 45.0}) g.push_back(group({0.9, 1.0, 1.1}, d, s));
+    const auto f = nz::fit_trend(g);
+    ASSERT_TRUE(f);
+    EXPECT_NEAR(f->b_log_delta, 0, 1e-9);
+    EXPECT_NEAR(f->c_slope, 0, 1e-9);
+    EXPECT_NEAR(f->lr, 0, 1e-9);
+    EXPECT_NEAR(f->p, 1, 1e-9);
+    EXPECT_FALSE(f->keep);
+    // With too few cases for three coefficients, no fit at all.
+    g.resize(4);
+    EXPECT_FALSE(nz::fit_trend(g));
+}
+
+// ---- the verdict ----------------------------------------------------------------------------
+
+nz::Model flat_model(double sigma_free, double sigma_baffle) {
+    nz::Model m;
+    m.profile = "quick";
+    for (const char* v : {"free", "baffle"})
+        for (const char* k : {"u_f_max", "h_f_max", "N_Fr", "h_f_fro", "N_Fr_prime", "F_R1_peak",
+                              "F_R2_peak", "runup_R1_max", "runup_R2_max"}) {
+            nz::MetricNoise mn;
+            mn.variant = v, mn.metric = k;
+            mn.pooled.sigma = std::string(v) == "free" ? sigma_free : sigma_baffle;
+            m.metrics.push_back(mn);
+        }
+    return m;
+}
+
+TEST(NoiseVerdict, ZIsTheRelativeDifferenceOverRootTwoSigmaWithTheRounding) {
+    Row r;
+    r.group = "Table 3", r.case_name = "mono-d10-a35-free", r.metric = "u_f_max";
+    r.status = bb::report::status::kFail;
+    r.published = 1.0, r.published_step = 0.01;
+    // σ_d = √(2 · 0.05² + (0.01/√12)²) = 0.0707696; 10 % over it: z = 1.41303 (consistent),
+    // 15 %: 2.11954 (differs).
+    const nz::Model m = flat_model(0.05, 0.05);
+    for (auto [ours, z, verdict] :
+         {std::tuple{1.10, 1.41303, nz::kConsistent}, std::tuple{0.85, -2.11954, nz::kDiffers}}) {
+        std::vector<Row> rows{r};
+        rows[0].ours = ours;
+        nz::judge_noise(rows, &m);
+        ASSERT_TRUE(rows[0].z);
+        EXPECT_NEAR(*rows[0].sigma, 0.05, 1e-15);
+        EXPECT_NEAR(*rows[0].sigma_d, 0.0707696, 1e-6);
+        EXPECT_NEAR(*rows[0].z, z, 1e-4);
+        EXPECT_EQ(rows[0].noise_verdict, verdict);
+    }
+    // A metric the model lacks, and no model: never counted either way.
+    std::vector<Row> rows{r};
+    rows[0].ours = 1.0, rows[0].metric = "E_k_max_frac";
+    nz::judge_noise(rows, &m);
+    EXPECT_EQ(rows[0].noise_verdict, nz::kNoModel);
+    EXPECT_FALSE(rows[0].z);
+}
+
+TEST(NoiseVerdict, PrintedStepIsTheUnitOfTheLastDigit) {
+    EXPECT_DOUBLE_EQ(bb::ref::printed_step("2.68"), 0.01);
+    EXPECT_DOUBLE_EQ(bb::ref::printed_step(" 0.10 "), 0.01);
+    EXPECT_DOUBLE_EQ(bb::ref::printed_step("86"), 1.0);
+    EXPECT_DOUBLE_EQ(bb::ref::printed_step("0.024"), 0.001);
+    EXPECT_TRUE(std::isnan(bb::ref::printed_step("1e-6")));
+}
+
+// Every published cell of Tables 3–8, with "ours" = published · (1 + σ_d ε) for the σ_d the
+// rule assumes: the fixture of a perfect reproduction that scatters as the rule says.
+std::vector<Row> fixture_rows(const nz::Model& m, unsigned seed, bool centre,
+                              const std::string& biased_group = "",
+                              const std::string& biased_quantity = "", double bias = 0) {
+    const std::string ref_dir = bb::ref::reference_dir();
+    const auto tol = bb::report::read_csv_records((fs::path(ref_dir) / "tolerances.csv").string());
+    std::vector<Row> rows = bb::report::table_rows(ref_dir, {}, tol);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> eps(0, 1);
+    std::map<std::string, std::vector<size_t>> by_quantity;
+    std::vector<double> d(rows.size());
+    for (size_t i = 0; i < rows.size(); ++i) {
+        const Row& r = rows[i];
+        const std::string variant = r.case_name.substr(r.case_name.rfind('-') + 1);
+        const double s = m.find(variant, r.metric)->pooled.sigma;
+        const double u = r.published_step ? *r.published_step / std::sqrt(12.0) / *r.published : 0;
+        d[i] = std::sqrt(2 * s * s + u * u) * eps(rng);
+        by_quantity[r.group + "|" + r.quantity].push_back(i);
+    }
+    if (centre)
+        for (const auto& [q, idx] : by_quantity) {
+            double mean = 0;
+            for (size_t i : idx) mean += d[i];
+            mean /= double(idx.size());
+            for (size_t i : idx) d[i] -= mean;
+        }
+    for (size_t i = 0; i < rows.size(); ++i) {
+        Row& r = rows[i];
+        const bool biased = r.group == biased_group && r.quantity == biased_quantity;
+        r.ours = *r.published * (1 + d[i] + (biased ? bias : 0));
+        r.note.clear();
+        bb::report::judge(r, bb::report::find_tolerance(
+                                 tol, r.source, r.quantity.substr(0, r.quantity.find(' '))));
+    }
+    nz::judge_noise(rows, &m);
+    return rows;
+}
+
+TEST(NoiseVerdict, PerfectReproductionWithTheAssumedNoiseIsConsistentAtTheNormalRate) {
+    const nz::Model m = flat_model(0.02, 0.10);
+    const auto rows = fixture_rows(m, 20261222, false);
+    int judged = 0, consistent = 0;
+    for (const auto& r : rows) {
+        judged += r.noise_verdict == nz::kConsistent || r.noise_verdict == nz::kDiffers;
+        consistent += r.noise_verdict == nz::kConsistent;
+    }
+    ASSERT_GT(judged, 400);  // every cell of Tables 3–8 (408) is judged
+    // P(|N(0,1)| ≤ 2) = 0.9545; binomial sd √(p(1−p)/n) ≈ 0.0103 at n = 408: within 4 sd.
+    const double share = double(consistent) / judged, p = 0.9545;
+    EXPECT_NEAR(share, p, 4 * std::sqrt(p * (1 - p) / judged)) << consistent << " of " << judged;
+}
+
+TEST(NoiseVerdict, AQuantityBiasedBy15PercentDiffersAndNoOtherDoes) {
+    const nz::Model m = flat_model(0.02, 0.10);
+    // Noise centred per quantity: every unbiased mean is exactly zero. Table 6 R1 has 30 cells
+    // of σ_d ≈ √2 · 10 %: the interval's half-width t(0.975, 29) · 0.14 / √30 ≈ 5 % < 15 %.
+    const auto rows = fixture_rows(m, 7, true, "Table 6", "F_peak R1", 0.15);
+    const auto stats = bb::report::summary_stats(rows);
+    int found = 0;
+    for (const auto& s : stats) {
+        const std::string v = nz::quantity_verdict(s);
+        if (s.group == "Table 6" && s.quantity == "F_peak R1") {
+            ++found;
+            EXPECT_EQ(v, "differs");
+            EXPECT_NEAR(*s.mean, 0.15, 1e-12);
+            EXPECT_GT(*s.ci_low, 0.08);
+        } else {
+            EXPECT_NE(v, "differs") << s.group << " " << s.quantity;
+            EXPECT_NEAR(*s.mean, 0, 1e-12) << s.group << " " << s.quantity;
+        }
+    }
+    EXPECT_EQ(found, 1);
+    EXPECT_GE(stats.size(), 12u);
+}
+
+TEST(NoiseVerdict, QuantityWordsFollowTheIntervalAndTheResolution) {
+    bb::report::ErrorStats s;
+    s.noise_judged = 10, s.tolerance_rel = 0.06;
+    s.mean = 0.01, s.ci_low = -0.02, s.ci_high = 0.04;
+    EXPECT_EQ(nz::quantity_verdict(s), "reproduces");
+    s.ci_high = 0.07;
+    EXPECT_EQ(nz::quantity_verdict(s), "cannot decide");
+    s.ci_low = 0.001;
+    EXPECT_EQ(nz::quantity_verdict(s), "differs");
+    s.noise_judged = 0;
+    EXPECT_EQ(nz::quantity_verdict(s), "not judged (no noise model)");
+}
+
+// Re-judging the committed diff.json with the tolerances gives back its own statuses: the path
+// that reads the committed reference against a later noise model changes nothing else.
+TEST(NoiseVerdict, RejudgedCommittedDiffKeepsItsToleranceVerdicts) {
+    const fs::path diff = fs::path(BB_SOURCE_DIR) / "reports" / "reference" / "diff.json";
+    const nz::Model m = flat_model(0.02, 0.10);
+    const auto rows = nz::rejudge_diff(diff.string(), bb::ref::reference_dir(), &m);
+    std::map<std::string, std::string> committed;
+    const bb::json::Value d = bb::json::parse_file(diff.string());
+    for (const auto& r : d.at("rows").array())
+        if (r.at("group").string().rfind("Table ", 0) == 0)
+            committed[r.at("key").string()] = r.at("status").string();
+    int same = 0;
+    for (const auto& r : rows) {
+        const auto it = committed.find(r.key);
+        ASSERT_NE(it, committed.end()) << r.key;
+        if (it->second == "pass" || it->second == "fail") {
+            EXPECT_EQ(r.status, it->second) << r.key;
+            ++same;
+        }
+    }
+    EXPECT_GT(same, 400);
+}
+
+// ---- the committed noise model -----------------------------------------------------------------
+
+// The committed model is a function of its replicas: its seed-1 values are the committed
+// reference's cases.csv, its cases are the catalog's `noise` set, and its σ follow from the
+// values it stores. Regenerate with its `made_with` when this fails.
+TEST(NoiseModelFile, CommittedModelIsCurrent) {
+    const std::string path = nz::default_path();
+    if (!fs::exists(path)) GTEST_SKIP() << "no " << path << " yet (bafflebench noise --out)";
+    const nz::Model m = nz::from_json(bb::json::parse_file(path), path);
+    ASSERT_FALSE(m.metrics.empty());
+    std::set<std::string> set;
+    for (const auto& c : bb::exp::case_set({"noise"})) set.insert(c.name);
+    const auto ref =
+        bb::csv::read_file((fs::path(BB_SOURCE_DIR) / "reports/reference/cases.csv").string());
+    std::map<std::string, size_t> ref_row;
+    for (size_t i = 0; i < ref.size(); ++i) ref_row[ref.field(i, "case")] = i;
+    int checked = 0;
+    for (const auto& mn : m.metrics) {
+        for (const auto& g : mn.groups) {
+            EXPECT_TRUE(set.count(g.case_name)) << g.case_name << " is not in the noise set";
+            const double seed1 = ref.number(ref_row.at(g.case_name), mn.metric);
+            EXPECT_EQ(g.values.front(), seed1) << mn.metric << " " << g.case_name;
+            ++checked;
+        }
+        const auto p = nz::pooled_sigma(mn.groups);
+        ASSERT_TRUE(p);
+        EXPECT_NEAR(p->sigma, mn.pooled.sigma, 1e-12 * mn.pooled.sigma) << mn.metric;
+        EXPECT_EQ(p->dof, mn.pooled.dof) << mn.metric;
+    }
+    EXPECT_GT(checked, 100);
+}
+
+}  // namespace
