@@ -131,6 +131,8 @@ std::vector<Row> table_rows(const std::string& reference_dir,
             row.quantity = r.quantity + (r.row.empty() ? "" : " " + r.row);
             row.unit = r.unit;
             row.published = r.value;
+            row.metric = key;
+            row.published_step = r.printed_step;
             const Tolerance tol = find_tolerance(tolerances, r.source, r.quantity);
             auto it = cases.find(row.case_name);
             if (it != cases.end() && it->second.ok()) row.ours = it->second.get(key);

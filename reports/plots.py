@@ -385,6 +385,13 @@ def parity_panel(ax, sel, norm, cmap):
                          max(p["published"] for p in qs) * 1.25, 60)
         half = np.maximum(x * (rel or 0.0), ab or 0.0)
         ax.fill_between(x, np.maximum(x - half, lo / 10), x + half, color="0.82", lw=0, zorder=0)
+        # The noise band: |ours / published - 1| <= 2 sigma_d, the median sigma_d of the
+        # quantity's cells (the rounding term varies a little from cell to cell).
+        sd = sorted(p["sigma_d"] for p in qs if p.get("sigma_d") is not None)
+        if sd:
+            two = 2 * sd[len(sd) // 2]
+            ax.plot(x, x * (1 + two), c="C0", lw=0.5, ls="--", zorder=1)
+            ax.plot(x, np.maximum(x * (1 - two), lo / 10), c="C0", lw=0.5, ls="--", zorder=1)
     ax.plot([lo, hi], [lo, hi], c="0.3", lw=0.6, zorder=1)
     for k, q in enumerate(quantities):
         qs = [p for p in sel if p["quantity"] == q]
@@ -393,6 +400,12 @@ def parity_panel(ax, sel, norm, cmap):
             if not fs:
                 continue
             colours = [cmap(norm(p["slope"])) for p in fs]
+            # Error bars: ours ± one run's sigma (the noise model), where there is one.
+            eb = [p for p in fs if p.get("sigma") is not None]
+            if eb:
+                ax.errorbar([p["published"] for p in eb], [p["ours"] for p in eb],
+                            yerr=[p["ours"] * p["sigma"] for p in eb], fmt="none",
+                            ecolor="0.55", elinewidth=0.5, capsize=0, zorder=1.5)
             ax.scatter([p["published"] for p in fs], [p["ours"] for p in fs], s=22,
                        marker=QUANTITY_MARKERS[k % len(QUANTITY_MARKERS)],
                        c=colours if filled else "none", edgecolors=colours, linewidths=0.9,
@@ -404,14 +417,17 @@ def parity_panel(ax, sel, norm, cmap):
     plain_log_ticks(ax)
     ax.legend(fontsize=6, loc="upper left", handletextpad=0.2, borderpad=0.3, labelspacing=0.2)
     within = sum(1 for p in sel if p["status"] == "pass")
-    return within
+    consistent = sum(1 for p in sel if p.get("noise_verdict") == "consistent")
+    judged = sum(1 for p in sel if p.get("noise_verdict") in ("consistent", "differs"))
+    return within, consistent, judged
 
 
 def parity_axes(ax, sel, norm, cmap, title, narrow=False):
     """Draws `sel` on `ax` with its title (on two lines for a narrow axes) and labels."""
-    within = parity_panel(ax, sel, norm, cmap)
-    ax.set_title(f"{title}:" + ("\n" if narrow else " ") + f"{within} of {len(sel)} within band",
-                 fontsize=8.5)
+    within, consistent, judged = parity_panel(ax, sel, norm, cmap)
+    noise = f"; {consistent} of {judged} within 2σ" if judged else ""
+    ax.set_title(f"{title}:" + ("\n" if narrow else " ") +
+                 f"{within} of {len(sel)} within band{noise}", fontsize=8.5)
     ax.set_xlabel("published", fontsize=8)
     ax.set_ylabel("ours", fontsize=8)
     ax.tick_params(labelsize=7)

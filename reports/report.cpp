@@ -12,6 +12,7 @@
 #include "io/error.hpp"
 #include "io/json.hpp"
 #include "model.hpp"
+#include "noise.hpp"
 #include "psi_normalisation.hpp"
 #include "reference_tables.hpp"
 #include "report_internal.hpp"
@@ -151,12 +152,17 @@ Inputs load_inputs(const Options& opt) {
     in.trade = find_tradeoffs(opt.results_dir, opt.committed_tradeoff_dir);
     in.conditions = run_conditions(in.cases, in.trade);
     in.convergence = force_convergence(in.trade);
+    if (opt.noise_file.empty())
+        in.noise = noise::load_default();
+    else if (opt.noise_file != "none")
+        in.noise = noise::from_json(json::parse_file(opt.noise_file), opt.noise_file);
     return in;
 }
 
 // Rows of every group; the overall count is of the simulation groups only.
 void judge_rows(const Inputs& in, Outcome& res) {
     res.rows = table_rows(in.ref_dir, in.cases, in.tolerances);
+    noise::judge_noise(res.rows, in.noise ? &*in.noise : nullptr);
     auto crow = claim_rows(in.claims, in.cases, in.tolerances, &in.fit);
     res.rows.insert(res.rows.end(), crow.begin(), crow.end());
     for (const auto& r : res.rows) {
@@ -244,17 +250,23 @@ json::Value diff_json(const Inputs& in, const Outcome& res) {
     summary["overall"] = cj(res.overall);
     json::Array rows;
     for (const auto& r : res.rows)
-        rows.push_back(json::Object{{"source", r.source},
-                                    {"key", r.key},
-                                    {"group", r.group},
-                                    {"published", opt_json(r.published)},
-                                    {"ours", opt_json(r.ours)},
-                                    {"difference", opt_json(r.difference)},
-                                    {"tolerance", opt_json(r.tolerance_value)},
-                                    {"tolerance_reason", r.tolerance_reason},
-                                    {"status", r.status},
-                                    {"note", r.note},
-                                    {"case", r.case_name}});
+        rows.push_back(json::Object{
+            {"source", r.source},
+            {"key", r.key},
+            {"group", r.group},
+            {"published", opt_json(r.published)},
+            {"ours", opt_json(r.ours)},
+            {"difference", opt_json(r.difference)},
+            {"tolerance", opt_json(r.tolerance_value)},
+            {"tolerance_reason", r.tolerance_reason},
+            {"status", r.status},
+            {"note", r.note},
+            {"case", r.case_name},
+            {"sigma", opt_json(r.sigma)},
+            {"sigma_d", opt_json(r.sigma_d)},
+            {"z", opt_json(r.z)},
+            {"noise_verdict",
+             r.noise_verdict.empty() ? json::Value(nullptr) : json::Value(r.noise_verdict)}});
     return json::Object{{"summary", summary},
                         {"summary_stats", summary_stats_json(res.stats)},
                         {"conditions", conditions_json(in.conditions)},

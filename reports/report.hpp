@@ -39,6 +39,9 @@ struct Options {
     // Committed trade-study copies, read for the cases <results_dir>/tradeoff/ lacks.
     // Empty: experiments/tradeoff of the source tree.
     std::string committed_tradeoff_dir;
+    // The noise model (noise.hpp) for the second verdict. Empty: experiments/noise/
+    // noise_model.json of the source tree when it exists; "none": no noise verdict.
+    std::string noise_file;
 };
 
 // ---- results files ---------------------------------------------------------------------------
@@ -122,6 +125,14 @@ struct Row {
     std::string tolerance_reason;  // why the band is what it is (the paper's words/rounding)
     std::string group;             // summary group: "Table 3".."Table 8", "Claims" or kModelGroup
     std::string quantity;          // Tables 3-8: the cell's quantity and row ("F_peak R1")
+    // Tables 3-8: the results metric the cell reads (u_f_max, F_R1_peak) and the unit of the
+    // published value's last printed digit (0.01 for 2.68).
+    std::string metric;
+    std::optional<double> published_step;
+    // The noise verdict (noise.hpp; reference_tables/README.md): σ of one run (relative), σ of
+    // the difference, z = relative difference / σ_d, and consistent | differs | no noise model.
+    std::optional<double> sigma, sigma_d, z;
+    std::string noise_verdict;
 };
 
 struct Counts {
@@ -169,6 +180,12 @@ struct ErrorStats {
     int within = 0;    // rows judged pass
     // Over the compared rows; absent when none was compared.
     std::optional<double> median, q1, q3, min, max;
+    // The noise verdict's counts, and the mean signed relative error with its 95 % Student-t
+    // interval over the compared cells (absent for fewer than two).
+    int noise_judged = 0, consistent = 0, differs = 0;
+    std::optional<double> mean, ci_low, ci_high;
+    std::optional<double> sigma_d_median;  // the typical σ of a cell's difference
+    std::optional<double> tolerance_rel;   // the quantity's relative tolerance, if relative
     std::optional<double> iqr() const {
         if (!q1 || !q3) return std::nullopt;
         return *q3 - *q1;

@@ -10,6 +10,7 @@
 #include "conditions.hpp"
 #include "convergence.hpp"
 #include "model.hpp"
+#include "noise.hpp"
 #include "report.hpp"
 #include "tradeoff.hpp"
 #include "why_differ.hpp"
@@ -25,9 +26,10 @@ struct Inputs {
     std::map<std::string, CaseData> cases;
     FitSummary fit;
     TradeSet trade;
-    Conditions conditions;    // from the finished cases and the trade study
-    Convergence convergence;  // from the trade study
-    WhyDiffer why;            // from the judged rows and the trade study (after judging)
+    Conditions conditions;              // from the finished cases and the trade study
+    Convergence convergence;            // from the trade study
+    WhyDiffer why;                      // from the judged rows and the trade study (after judging)
+    std::optional<noise::Model> noise;  // the second verdict's noise model, when there is one
 };
 
 struct Plot {

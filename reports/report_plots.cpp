@@ -282,7 +282,11 @@ json::Value parity_data(const Inputs& in, const std::vector<Row>& rows) {
             {"ours", *r.ours},
             {"status", r.status},
             {"rel", tol.relative >= 0 ? json::Value(tol.relative) : json::Value(nullptr)},
-            {"abs", tol.absolute >= 0 ? json::Value(tol.absolute) : json::Value(nullptr)}});
+            {"abs", tol.absolute >= 0 ? json::Value(tol.absolute) : json::Value(nullptr)},
+            // One run's σ (error bar on ours) and the difference's σ_d (the 2σ_d band).
+            {"sigma", r.sigma ? json::Value(*r.sigma) : json::Value(nullptr)},
+            {"sigma_d", r.sigma_d ? json::Value(*r.sigma_d) : json::Value(nullptr)},
+            {"noise_verdict", r.noise_verdict}});
     }
     return json::Object{{"panels", panels}, {"points", points}};
 }

@@ -1,5 +1,7 @@
 // The report as Markdown (report.md) and as one self-contained HTML page (index.html).
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "psi_normalisation.hpp"
@@ -20,6 +22,12 @@ std::string anchor(const std::string& s) {
 }
 
 // What the per-table statistics are, in one sentence.
+const char* kFirstScreenIntro =
+    "Per table and quantity: cells within the paper's resolution between neighbouring cells "
+    "(the tolerance verdict); cells whose difference is within 2σ of our own run-to-run noise "
+    "(the noise verdict, σ from seed replicas; see Summary); the mean signed offset "
+    "(ours − published) / |published| with its 95 % Student-t interval; the verdict in words.";
+
 const char* kStatsIntro =
     "Signed relative error (ours − published) / |published| of the cells compared (both values "
     "present); median and interquartile range (25th to 75th percentile, linear interpolation "
@@ -60,18 +68,48 @@ void md_stats(const Outcome& res, std::ostringstream& md) {
            << (s.median ? percent(s.q1) + " … " + percent(s.q3) : std::string("—")) << " |\n";
 }
 
+// The noise verdict's intro: what σ is, the assumption, and where the model came from.
+std::string noise_intro(const Inputs& in) {
+    if (!in.noise)
+        return "No noise model (experiments/noise/noise_model.json): the cells carry only the "
+               "resolution verdict.";
+    return "Each compared cell carries ours ± σ, the relative scatter of one run from the noise "
+           "model (packing-seed replicas at the '" +
+           in.noise->profile +
+           "' profile, experiments/noise/). Assumed: the published number is one realisation of "
+           "the same physics with the same scatter, so the difference has σ_d = √2 σ, with the "
+           "published rounding (u/√12 for a printed unit u) added; `consistent` where |z| = "
+           "|ours/published − 1| / σ_d ≤ 2, `differs` beyond. Per quantity, the mean offset with "
+           "its 95 % Student-t interval over the cells; the words: differs (interval excludes "
+           "0), reproduces (holds 0 and lies within the paper's resolution), cannot decide. "
+           "Quick's bias against the paper's own set-up is not measured yet, so the words are "
+           "about our profile, not about the physics at paper fidelity.";
+}
+
+std::string noise_cells(const Row& r) {
+    if (!r.sigma)
+        return "— | — | " + (r.noise_verdict.empty() ? std::string("—") : r.noise_verdict);
+    char b[96];
+    std::snprintf(b, sizeof b, "±%.1f %% | %+.2f | ", 100 * *r.sigma, r.z ? *r.z : NAN);
+    return b + r.noise_verdict;
+}
+
 void md_groups(const Outcome& res, std::ostringstream& md) {
     for (const auto& g : groups()) {
         if (!res.per_group.count(g)) continue;
         md << "\n## " << g << "\n\n" << counts_line(g, res.per_group.at(g)) << "\n\n";
-        md << "| key | case | published | ours | difference | band | why this band | status | "
-              "note |\n|---|---|---|---|---|---|---|---|---|\n";
+        const bool table = g.rfind("Table ", 0) == 0;
+        md << "| key | case | published | ours | difference | band | why this band | "
+           << (table ? "resolution verdict | σ of one run | z | noise verdict" : "status")
+           << " | note |\n|---|---|---|---|---|---|---|---|" << (table ? "---|---|---|" : "")
+           << "---|\n";
         for (const auto& r : res.rows) {
             if (r.group != g) continue;
             md << "| " << md_cell(r.key) << " | " << md_cell(r.case_name) << " | "
                << fmt(r.published) << " | " << fmt(r.ours) << " | " << fmt(r.difference) << " | "
                << md_cell(r.tolerance) << " | " << md_cell(r.tolerance_reason) << " | " << r.status
-               << " | " << md_cell(r.note) << " |\n";
+               << (table ? " | " + noise_cells(r) : std::string()) << " | " << md_cell(r.note)
+               << " |\n";
         }
     }
 }
@@ -121,32 +159,25 @@ void html_parity(const PlotSet& plots, const std::filesystem::path& plots_dir,
     h << "</figure>\n";
 }
 
-// "±6 % rel or ±0.005 abs" -> "±6 % / ±0.005": the band in a narrow cell.
-std::string short_band(std::string b) {
-    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-             {" rel", ""}, {" abs", ""}, {" or ", " / "}})
-        for (size_t at = b.find(from); at != std::string::npos; at = b.find(from, at + to.size()))
-            b.replace(at, from.size(), to);
-    return b;
-}
-
-// "+1.4 … +8.2 %": the IQR's ends with one unit.
-std::string iqr_text(const ErrorStats& s) {
-    if (!s.median) return "—";
-    std::string lo = percent(s.q1);
-    if (lo.size() > 2 && lo.compare(lo.size() - 2, 2, " %") == 0) lo.resize(lo.size() - 2);
-    return lo + " … " + percent(s.q3);
-}
-
-// Per table and quantity: cells within the band, median and IQR of the signed relative error.
+// Per table and quantity, the first screen's answer: cells within the paper's resolution,
+// cells consistent with our noise at 2σ, the mean offset with its 95 % interval, the fidelity's
+// bias and the offset expected at paper fidelity (not measured yet), and the verdict in words.
 void html_stats_table(const Outcome& res, std::ostringstream& h) {
-    h << "<table id=\"table-summary\"><tr><th>table</th><th>quantity</th><th>within band</th>"
-      << "<th>band</th><th>median error</th><th>IQR of the error</th></tr>\n";
+    h << "<table id=\"table-summary\"><tr><th>table</th><th>quantity</th><th>within "
+         "resolution</th><th>within 2σ</th><th>mean offset, % [95 % CI]</th><th>bias; at "
+         "paper*</th><th>verdict</th></tr>\n";
     for (size_t i = 0; i < res.stats.size(); ++i) {
         const ErrorStats& s = res.stats[i];
         size_t span = 1;
         while (i + span < res.stats.size() && res.stats[i + span].group == s.group) ++span;
         const bool first = i == 0 || res.stats[i - 1].group != s.group;
+        char ci[96] = "—";
+        if (s.mean)
+            std::snprintf(ci, sizeof ci, "%+.1f [%+.1f, %+.1f]", 100 * *s.mean, 100 * *s.ci_low,
+                          100 * *s.ci_high);
+        std::string verdict = noise::quantity_verdict(s);
+        if (verdict.rfind("not judged (", 0) == 0)
+            verdict = verdict.substr(12, verdict.size() - 13);  // "no noise model"
         h << "<tr>";
         if (first)
             h << "<td rowspan=\"" << span << "\"><a href=\"#" << anchor(s.group) << "\">"
@@ -157,10 +188,16 @@ void html_stats_table(const Outcome& res, std::ostringstream& h) {
           << (s.compared < s.cells
                   ? " <span class=\"band\">(" + std::to_string(s.cells) + " cells)</span>"
                   : std::string())
-          << "</td><td class=\"band\">" << esc(short_band(s.band)) << "</td><td class=\"num\">"
-          << percent(s.median) << "</td><td class=\"num\">" << esc(iqr_text(s)) << "</td></tr>\n";
+          << "</td><td class=\"num\">"
+          << (s.noise_judged
+                  ? std::to_string(s.consistent) + " of " + std::to_string(s.noise_judged)
+                  : std::string("—"))
+          << "</td><td class=\"num\">" << ci << "</td><td>—; —</td><td>" << esc(verdict)
+          << "</td></tr>\n";
     }
-    h << "</table>\n";
+    h << "</table>\n<p class=\"small\">* quick's bias against the paper's own set-up, and "
+         "the offset expected there: not measured yet, so the verdict is about the quick "
+         "profile. Medians, IQRs and bands: Summary, below.</p>\n";
 }
 
 // What a reader sees without scrolling: the parity plot, the per-table errors, the conditions.
@@ -170,7 +207,7 @@ void html_first_screen(const Inputs& in, const Outcome& res, const PlotSet& plot
     html_parity(plots, plots_dir, h);
     h << "<div id=\"glance\">\n<p id=\"overall\"><b>"
       << esc(counts_line("Overall (our simulations against the paper)", res.overall))
-      << "</b></p>\n<p class=\"small\">" << esc(kStatsIntro) << "</p>\n";
+      << "</b></p>\n<p class=\"small\">" << esc(kFirstScreenIntro) << "</p>\n";
     html_stats_table(res, h);
     h << "<ul id=\"conditions\">";
     for (const auto& l : in.conditions.lines())
@@ -179,8 +216,20 @@ void html_first_screen(const Inputs& in, const Outcome& res, const PlotSet& plot
     h << "</ul>\n</div>\n</div>\n";
 }
 
-void html_summary(const Outcome& res, std::ostringstream& h) {
-    h << "<h2>Summary</h2>\n<ul id=\"summary\">\n";
+void html_summary(const Inputs& in, const Outcome& res, std::ostringstream& h) {
+    h << "<h2>Summary</h2>\n<p class=\"small\">" << esc(noise_intro(in)) << "</p>\n"
+      << "<table id=\"spread-summary\"><tr><th>table</th><th>quantity</th><th>within band</th>"
+      << "<th>band</th><th>median error</th><th>IQR of the error</th><th>typical σ_d</th></tr>\n";
+    for (const auto& s : res.stats) {
+        char sd[32] = "—";
+        if (s.sigma_d_median) std::snprintf(sd, sizeof sd, "%.1f %%", 100 * *s.sigma_d_median);
+        h << "<tr><td>" << esc(s.group) << "</td><td>" << esc(s.quantity) << "</td><td>"
+          << esc(within_text(s)) << "</td><td class=\"band\">" << esc(s.band)
+          << "</td><td class=\"num\">" << percent(s.median) << "</td><td class=\"num\">"
+          << esc(s.median ? percent(s.q1) + " … " + percent(s.q3) : std::string("—"))
+          << "</td><td class=\"num\">" << sd << "</td></tr>\n";
+    }
+    h << "</table>\n<p class=\"small\">" << esc(kStatsIntro) << "</p>\n<ul id=\"summary\">\n";
     for (const auto& l : res.summary_lines) h << "<li>" << esc(l) << "</li>\n";
     h << "</ul>\n<table><tr><th>group</th><th>pass</th><th>fail</th><th>not run</th>"
       << "<th>no data</th><th>not judged</th><th>total</th></tr>\n";
@@ -306,15 +355,24 @@ void html_groups(const Outcome& res, std::ostringstream& h) {
         h << "<h2 id=\"" << anchor(g) << "\">" << esc(g) << "</h2>\n<p>"
           << esc(counts_line(g, res.per_group.at(g))) << "</p>\n"
           << "<table><tr><th>key</th><th>case</th><th>published</th><th>ours</th>"
-          << "<th>difference</th><th>band</th><th>why this band</th><th>status</th>"
-          << "<th>note</th></tr>\n";
+          << "<th>difference</th><th>band</th><th>why this band</th><th>"
+          << (g.rfind("Table ", 0) == 0 ? "resolution verdict</th><th>σ of one run</th><th>z</th>"
+                                          "<th>noise verdict"
+                                        : "status")
+          << "</th><th>note</th></tr>\n";
         for (const auto& r : res.rows) {
             if (r.group != g) continue;
             h << "<tr class=\"" << row_class(r.status) << "\"><td>" << esc(r.key) << "</td><td>"
               << esc(r.case_name) << "</td><td>" << fmt(r.published) << "</td><td>" << fmt(r.ours)
               << "</td><td>" << fmt(r.difference) << "</td><td>" << esc(r.tolerance)
-              << "</td><td class=\"small\">" << esc(r.tolerance_reason) << "</td><td>" << r.status
-              << "</td><td>" << esc(r.note) << "</td></tr>\n";
+              << "</td><td class=\"small\">" << esc(r.tolerance_reason) << "</td><td>" << r.status;
+            if (g.rfind("Table ", 0) == 0) {
+                std::string c = noise_cells(r);
+                for (size_t at = c.find(" | "); at != std::string::npos; at = c.find(" | "))
+                    c.replace(at, 3, "</td><td>");
+                h << "</td><td>" << c;
+            }
+            h << "</td><td>" << esc(r.note) << "</td></tr>\n";
         }
         h << "</table>\n";
     }
@@ -328,7 +386,11 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
     md << "# bafflebench — comparison with Zhang & Huang\n\n" << header_note(opt, in) << "\n\n";
     if (plots.parity.ok)
         md << "![" << plots.parity.title << "](plots/" << plots.parity.file << ")\n\n";
-    md << "Statuses:\n\n";
+    md << "### Against our own noise, per quantity\n\n"
+       << noise_intro(in) << "\n\n"
+       << noise::verdict_table_markdown(res.stats) << "\n";
+    md << "Statuses (the resolution verdict: within the paper's resolution between "
+          "neighbouring cells, or not):\n\n";
     for (const auto& [s, what] : status_legend()) md << "- `" << s << "`: " << what << "\n";
     md << "\n## Summary\n\n";
     for (const auto& l : res.summary_lines) md << "- " << l << "\n";
@@ -374,7 +436,7 @@ std::string render_html(const Options& opt, const Inputs& in, const Outcome& res
       << "</style></head><body>\n<h1>bafflebench — comparison with Zhang &amp; Huang</h1>\n"
       << "<p class=\"small\">" << esc(header_note(opt, in)) << "</p>\n";
     html_first_screen(in, res, plots, plots_dir, h);
-    html_summary(res, h);
+    html_summary(in, res, h);
     html_choices_prose(in, h);
     h << "<h2 id=\"speed-against-accuracy\">Speed against accuracy</h2>\n"
       << tradeoff_html(in.trade, plots.trade_figures, plots.message);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "noise.hpp"
 #include "tradeoff.hpp"
 
 namespace bb::report {
@@ -39,7 +40,7 @@ json::Value opt(std::optional<double> v) {
 
 std::vector<ErrorStats> summary_stats(const std::vector<Row>& rows) {
     std::vector<ErrorStats> out;
-    std::vector<std::vector<double>> errors;
+    std::vector<std::vector<double>> errors, sigma_d;
     for (const auto& r : rows) {
         if (!is_table_group(r.group)) continue;
         const std::string q = r.quantity.empty() ? r.key : r.quantity;
@@ -49,8 +50,11 @@ std::vector<ErrorStats> summary_stats(const std::vector<Row>& rows) {
         if (it == out.end()) {
             ErrorStats s;
             s.group = r.group, s.quantity = q, s.unit = r.unit, s.band = r.tolerance;
+            if (r.tolerance.find("% rel") != std::string::npos && r.tolerance_value)
+                s.tolerance_rel = r.tolerance_value;
             out.push_back(s);
             errors.emplace_back();
+            sigma_d.emplace_back();
             it = out.end() - 1;
         }
         const size_t i = size_t(it - out.begin());
@@ -60,12 +64,21 @@ std::vector<ErrorStats> summary_stats(const std::vector<Row>& rows) {
             it->within += r.status == status::kPass;
             errors[i].push_back(*e);
         }
+        if (r.noise_verdict == noise::kConsistent || r.noise_verdict == noise::kDiffers) {
+            ++it->noise_judged;
+            it->consistent += r.noise_verdict == noise::kConsistent;
+            it->differs += r.noise_verdict == noise::kDiffers;
+            if (r.sigma_d) sigma_d[i].push_back(*r.sigma_d);
+        }
     }
     for (size_t i = 0; i < out.size(); ++i) {
         auto& s = out[i];
         const auto& e = errors[i];
         s.median = quantile(e, 0.5), s.q1 = quantile(e, 0.25), s.q3 = quantile(e, 0.75);
         s.min = quantile(e, 0.0), s.max = quantile(e, 1.0);
+        if (const auto t = noise::t_interval(e))
+            s.mean = t->mean, s.ci_low = t->low, s.ci_high = t->high;
+        s.sigma_d_median = quantile(sigma_d[i], 0.5);
     }
     return out;
 }
@@ -73,19 +86,29 @@ std::vector<ErrorStats> summary_stats(const std::vector<Row>& rows) {
 json::Value summary_stats_json(const std::vector<ErrorStats>& stats) {
     json::Array out;
     for (const auto& s : stats)
-        out.push_back(json::Object{{"group", s.group},
-                                   {"quantity", s.quantity},
-                                   {"unit", s.unit},
-                                   {"band", s.band},
-                                   {"cells", s.cells},
-                                   {"compared", s.compared},
-                                   {"within", s.within},
-                                   {"median", opt(s.median)},
-                                   {"q1", opt(s.q1)},
-                                   {"q3", opt(s.q3)},
-                                   {"iqr", opt(s.iqr())},
-                                   {"min", opt(s.min)},
-                                   {"max", opt(s.max)}});
+        out.push_back(
+            json::Object{{"group", s.group},
+                         {"quantity", s.quantity},
+                         {"unit", s.unit},
+                         {"band", s.band},
+                         {"cells", s.cells},
+                         {"compared", s.compared},
+                         {"within", s.within},
+                         {"median", opt(s.median)},
+                         {"q1", opt(s.q1)},
+                         {"q3", opt(s.q3)},
+                         {"iqr", opt(s.iqr())},
+                         {"min", opt(s.min)},
+                         {"max", opt(s.max)},
+                         {"mean", opt(s.mean)},
+                         {"ci_low", opt(s.ci_low)},
+                         {"ci_high", opt(s.ci_high)},
+                         {"ci", "95 % Student-t interval of the mean over the compared cells"},
+                         {"noise_judged", s.noise_judged},
+                         {"consistent", s.consistent},
+                         {"differs", s.differs},
+                         {"sigma_d_median", opt(s.sigma_d_median)},
+                         {"verdict", noise::quantity_verdict(s)}});
     return out;
 }
 
