@@ -198,6 +198,54 @@ TEST(ClaimMetrics, BidisperseForceTrends) {
     EXPECT_EQ(judge({kBiNames, "force_R2_over_R1_impulse", "trend"}, c).status, st::kFail);
 }
 
+// fig7_bi_not_monotone judges two halves, the R1 peak's and the R1 impulse's rank correlation;
+// here the impulses rise at both slopes and the peak alone decides.
+TEST(ClaimMetrics, BidisperseR1PeakHalfDecidesAlone) {
+    Cases c = bi_forces();
+    // PSD6 at 45 deg drops to 250 N: peaks (300, 320, 340, 250), ranks (2, 3, 4, 1) against the
+    // 16 mm fractions' (1, 2, 3, 4), sum d^2 = 1 + 1 + 1 + 9 = 12, rho = 1 - 6 x 12 / 60 = -0.2
+    // (25 deg stays +1); the impulses still rank (1, 2, 3, 4) at both slopes: +1.
+    c["bi-psd6-a45-baffle"].summary["F_R1_peak"] = 250.0;
+    const Row r = judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, c);
+    EXPECT_EQ(r.status, st::kFail);
+    ASSERT_TRUE(r.ours);
+    EXPECT_NEAR(*r.ours, -0.2, 1e-12);  // the smaller peak correlation, shown
+}
+
+// fig7b_R2_filtration judges two halves: at 45 deg PSD5/6 below PSD1-4, and the correlation with
+// the 16 mm fraction lower at 45 than at 25 deg. Each fixture breaks one half only.
+TEST(ClaimMetrics, BidisperseR2HalvesDecideAlone) {
+    // The 25 -> 45 deg half: R2 peaks falling at 25 deg (30, 29, 28, 27 N: rho -1) and at 45 deg
+    // (110, 120, 100, 90 N): PSD5/6's 100 N max is below PSD1/2's 110 N min, but their ranks
+    // (3, 4, 2, 1) give sum d^2 = 4 + 4 + 1 + 9 = 18, rho = 1 - 108/60 = -0.8, not below -1.
+    Cases c = bi_forces();
+    const char* psd[4] = {"psd1", "psd2", "psd5", "psd6"};
+    const double r25[4] = {30, 29, 28, 27}, r45[4] = {110, 120, 100, 90};
+    for (int i = 0; i < 4; ++i) {
+        c[std::string("bi-") + psd[i] + "-a25-baffle"].summary["F_R2_peak"] = r25[i];
+        c[std::string("bi-") + psd[i] + "-a45-baffle"].summary["F_R2_peak"] = r45[i];
+    }
+    const Row slopes = judge({kBiNames, "force_R2_peak_vs_psd", "trend"}, c);
+    EXPECT_EQ(slopes.status, st::kFail);
+    ASSERT_TRUE(slopes.ours);
+    EXPECT_NEAR(*slopes.ours, 100.0 / 110.0, 1e-12);  // the 45 deg half holds: below 1
+    // The same 45 deg peaks with 25 deg rising (+1, bi_forces'): -0.8 < +1, so it passes.
+    Cases rising = bi_forces();
+    for (int i = 0; i < 4; ++i)
+        rising[std::string("bi-") + psd[i] + "-a45-baffle"].summary["F_R2_peak"] = r45[i];
+    EXPECT_EQ(judge({kBiNames, "force_R2_peak_vs_psd", "trend"}, rising).status, st::kPass);
+    // The 45 deg half: peaks (120, 90, 110, 100 N), ranks (4, 1, 3, 2), sum d^2 = 9 + 1 + 0 + 4
+    // = 14, rho = 1 - 84/60 = -0.4 < +1 at 25 deg, but PSD5/6's max 110 N is above PSD1/2's
+    // min 90 N.
+    const double mixed[4] = {120, 90, 110, 100};
+    for (int i = 0; i < 4; ++i)
+        rising[std::string("bi-") + psd[i] + "-a45-baffle"].summary["F_R2_peak"] = mixed[i];
+    const Row coarse = judge({kBiNames, "force_R2_peak_vs_psd", "trend"}, rising);
+    EXPECT_EQ(coarse.status, st::kFail);
+    ASSERT_TRUE(coarse.ours);
+    EXPECT_NEAR(*coarse.ours, 110.0 / 90.0, 1e-12);
+}
+
 TEST(ClaimMetrics, BidispersePeaksBetweenTheMonoPeaks) {
     Cases c;
     put(c, "bi-psd3-a35-baffle", {{"F_R1_peak", 210.0}});
