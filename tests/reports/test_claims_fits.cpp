@@ -249,6 +249,39 @@ TEST(ModelClaims, BidisperseModelFedWith16mmAnd12mm) {
     EXPECT_EQ(judge(k, c).status, st::kFail);
 }
 
+// fig15 judges three things: every 16 mm ratio > 1, and the 12 mm mean |error| below the 8 mm
+// one and below the 16 mm one. Here every ratio is above 1 and one comparison of sizes alone
+// decides (numbers by the closed forms at N_Fr 5.5).
+TEST(ModelClaims, BidisperseModel12mmMustBeatBoth8And16mm) {
+    const double n = 5.5, h = 0.06;
+    const Claim k{"bi-psd3-a35-baffle", "bi_model_d16_over_measured", "greater_than", "", "1"};
+    // Measured = the model fed with `scale` x (its value fed with d_mm).
+    auto measured_as = [&](double d_mm, double scale) {
+        Cases c;
+        put(c, "bi-psd3-a35-baffle",
+            {{"runup_R1_max", scale * hr(n, sd(d_mm)) * h},
+             {"F_R1_peak", force_for_alpha(scale * alpha(n, sd(d_mm), true), 0.55, 3.8, h)}});
+        free_case(c, "bi-psd3-a35", n, 3.8, h);
+        return c;
+    };
+    // "12 mm beats 8 mm": measured = the 8 mm model. Fed with 16 mm the ratios are 1.100
+    // (Eq. 18) and 1.335 (Eq. 9), both > 1; mean |error| 8 mm 0, 12 mm 0.145, 16 mm 0.218:
+    // 12 mm beats 16 mm, not 8 mm.
+    const Cases at8 = measured_as(8, 1.0);
+    const Row r8 = judge(k, at8);
+    EXPECT_EQ(r8.status, st::kFail);
+    ASSERT_TRUE(r8.ours);
+    EXPECT_NEAR(*r8.ours, hr(n, sd(16)) / hr(n, sd(8)), 1e-9);  // > 1: the band half holds
+    EXPECT_GT(*r8.ours, 1.0);
+    // "12 mm beats 16 mm": measured 1 % below the 16 mm model. Fed with 16 mm both ratios are
+    // 1.01 > 1 (error 0.010); fed with 12 mm 1.01 x (0.969, 0.916): error 0.048; fed with 8 mm
+    // 1.01 x (0.909, 0.749): error 0.163. 12 mm beats 8 mm, not 16 mm.
+    const Row r16 = judge(k, measured_as(16, 1 / 1.01));
+    EXPECT_EQ(r16.status, st::kFail);
+    ASSERT_TRUE(r16.ours);
+    EXPECT_NEAR(*r16.ours, 1.01, 1e-9);
+}
+
 TEST(ModelClaims, Eq18FedWithTheFrontalFroudeNumber) {
     // Ratios model/measured 0.9, 0.8, 0.7 at N'_Fr 6, 8, 10: all below 1 and falling.
     Cases c;
@@ -285,6 +318,32 @@ TEST(ModelClaims, LargestEq18RunUpErrorAtCoarseGentleCases) {
     EXPECT_NEAR(*r.ours, 0.3, 1e-9);
     c[mono(10, 45, "baffle")].summary["runup_R1_max"] = 0.06 * hr(7.0, sd(10)) / 1.5;
     EXPECT_EQ(judge({names, "eq18_runup_rel_error", "trend"}, c).status, st::kFail);
+}
+
+// eq18_runup_captures_trend's two halves ("14 and 16 mm", "especially at lower N_Fr": 25-30
+// deg), each deciding alone: the largest error at a coarse size on a steep slope, at a fine size
+// on a gentle one, and at the corner both halves include (14 mm, 30 deg).
+TEST(ModelClaims, LargestEq18RunUpErrorNeedsBothACoarseSizeAndAGentleSlope) {
+    // Errors |Eq. 18 / measured - 1|: the case under test 0.3, 10 mm at 35 deg 0.1.
+    auto largest_at = [](double d, int a) {
+        Cases c;
+        const std::string free = mono(d, a, "free"), stem = free.substr(0, free.size() - 5);
+        put(c, mono(d, a, "baffle"), {{"runup_R1_max", 0.04 * hr(4.1, sd(d)) / 1.3}});
+        free_case(c, stem, 4.1, 2.5, 0.04);
+        put(c, mono(10, 35, "baffle"), {{"runup_R1_max", 0.06 * hr(7.0, sd(10)) / 1.1}});
+        free_case(c, "mono-d10-a35", 7.0, 4.6, 0.06);
+        const Row r = judge(
+            {mono(d, a, "baffle") + " " + mono(10, 35, "baffle"), "eq18_runup_rel_error", "trend"},
+            c);
+        EXPECT_TRUE(r.ours && std::fabs(*r.ours - 0.3) < 1e-9) << stem;  // the largest, shown
+        return r.status;
+    };
+    EXPECT_EQ(largest_at(16, 45), st::kFail);  // coarse, but 45 deg: the slope half decides
+    EXPECT_EQ(largest_at(16, 35), st::kFail);  // just past 30 deg
+    EXPECT_EQ(largest_at(8, 25), st::kFail);   // 25 deg, but 8 mm: the size half decides
+    EXPECT_EQ(largest_at(12.5, 30), st::kFail);
+    EXPECT_EQ(largest_at(14, 30), st::kPass);  // both ends included
+    EXPECT_EQ(largest_at(16, 25), st::kPass);
 }
 
 TEST(ModelClaims, PsiEnergyLessSpreadThanPsiMomentum) {
