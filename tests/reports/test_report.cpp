@@ -77,6 +77,37 @@ TEST(Report, TableStatusesAsDesigned) {
     EXPECT_NEAR(f.row("mono-d10-a35 R2 h_r_peak").at("difference").number(), -0.131, 1e-9);
 }
 
+// A row giving a relative and an absolute tolerance passes within either (tolerances.csv: the
+// absolute part is the printed rounding's floor). Table 5's h_f_max band (4 % rel or 0.005 m,
+// the half step of a depth printed to 0.01 m) on a printed 0.06 m: 0.064 m is 6.7 % off, outside
+// the relative band, but 0.004 m is within the rounding, so only the floor makes it pass; 0.0655 m
+// (9.2 %, 0.0055 m) is outside both.
+TEST(Report, AbsoluteRoundingFloorAlonePassesARow) {
+    bb::report::Tolerance tol;
+    tol.relative = 0.04;
+    tol.absolute = 0.005;
+    tol.found = true;
+    auto judged = [&](double ours) {
+        bb::report::Row row;
+        row.published = 0.06;
+        row.ours = ours;
+        bb::report::judge(row, tol);
+        return row;
+    };
+    const bb::report::Row floor = judged(0.064);
+    EXPECT_EQ(floor.status, bb::report::status::kPass);
+    ASSERT_TRUE(floor.difference);
+    EXPECT_NEAR(*floor.difference, 0.004 / 0.06, 1e-12);  // still shown relative
+    EXPECT_GT(std::fabs(*floor.difference), tol.relative);
+    EXPECT_EQ(floor.tolerance, "±4 % rel or ±0.005 abs");
+    EXPECT_EQ(judged(0.056).status, bb::report::status::kPass);  // below: -6.7 %, -0.004 m
+    EXPECT_EQ(judged(0.0655).status, bb::report::status::kFail);
+    EXPECT_EQ(judged(0.0545).status, bb::report::status::kFail);
+    // Without the absolute part the same 0.064 m fails.
+    tol.absolute = -1;
+    EXPECT_EQ(judged(0.064).status, bb::report::status::kFail);
+}
+
 TEST(Report, SummaryCountsAndRunConditions) {
     Fixture f("summary", false);
     const auto& s = f.diff.at("summary");
