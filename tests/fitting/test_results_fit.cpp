@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <string>
@@ -169,18 +170,23 @@ TEST(ResultsFit, RecoversKnownCoefficientsAndIgnoresPartialFiles) {
     EXPECT_NEAR(r.alpha0.result->coefficients[0], t.alpha0_p, 1e-5);
     EXPECT_NEAR(r.alpha0.result->coefficients[1], t.alpha0_q, 1e-6);
 
-    // N_Fr and h_f from the twin; bi delta from Table 2 through the catalog; phi_f_max.
+    // N_Fr and h_f from the twin; bi delta from Table 2 through the catalog; phi_f_max. Each
+    // baffle case is checked once: the twinless bi case, the bi pair's, the six mono pairs'.
+    int twinless = 0, bi = 0, mono = 0;
     for (const auto& d : r.derived) {
         const auto& c = r.scan.cases[static_cast<size_t>(d.baffle)];
         if (c.name == "bi-psd5-a25-baffle") {
+            ++twinless;
             EXPECT_EQ(d.twin, -1);
             EXPECT_FALSE(d.psi_e_point || d.psi_m_point || d.alpha0_point);
         } else if (c.family == "bi") {
+            ++bi;
             EXPECT_EQ(d.froude_from, "free twin");
             EXPECT_DOUBLE_EQ(d.froude, 7.7);
             EXPECT_NEAR(d.delta_mm, 11.2, 1e-12);
             EXPECT_FALSE(d.alpha0_point);
         } else {
+            ++mono;
             EXPECT_EQ(d.froude_from, "free twin");
             EXPECT_TRUE(d.alpha0_point);
             EXPECT_EQ(d.phi_f_from, "phi_f_max");
@@ -190,6 +196,9 @@ TEST(ResultsFit, RecoversKnownCoefficientsAndIgnoresPartialFiles) {
             EXPECT_TRUE(std::isfinite(d.runup_eq18_refit));
         }
     }
+    EXPECT_EQ(twinless, 1);
+    EXPECT_EQ(bi, 1);
+    EXPECT_EQ(mono, static_cast<int>(std::size(kMono)));
 
     const json::Value j = json::parse(json::dump(fit::to_json(r)));
     EXPECT_EQ(j.at("source").string(), "results");

@@ -132,11 +132,14 @@ TEST(Convergence, ACaseWithoutTheLadderDoesNotDecideThePick) {
     EXPECT_EQ(c.settled_ms, 5.0);
     EXPECT_NE(c.pick_note.find("without them, not judged: mono-d16-a35-baffle"), std::string::npos)
         << c.pick_note;
+    int unladdered = 0;
     for (const auto& k : c.cases) {
         if (k.case_name == "mono-d16-a35-baffle") {
+            ++unladdered;
             EXPECT_EQ(k.pick_note, "not judged: the 5 GPa or 50 GPa rung is not done");
         }
     }
+    EXPECT_EQ(unladdered, 1);  // the case is among the three: its note was checked
 }
 
 TEST(Convergence, TheSectionAndDiffJson) {

@@ -100,12 +100,15 @@ TEST(SummaryStats, DiffJsonCarriesTheStatsOfEveryTable) {
     EXPECT_NEAR(r1->at("min").number(), -0.08, 1e-9);
     EXPECT_NEAR(r1->at("max").number(), 0.20, 1e-9);
     EXPECT_EQ(r1->at("unit").string(), "N");
-    // A quantity nothing was compared for has no statistics, only its cells.
+    // A quantity nothing was compared for has no statistics, only its cells: Table 5's three.
+    int table5 = 0;
     for (const auto& s : diff.at("summary_stats").array())
         if (s.at("group").string() == "Table 5") {
+            ++table5;
             EXPECT_EQ(s.at("compared").number(), 0);
             EXPECT_TRUE(s.at("median").is_null());
         }
+    EXPECT_EQ(table5, 3);  // u_f_max, h_f_max, N_Fr: the loop checked something
     // The same line in report.md.
     const std::string md = bbtest::slurp(out.report_md);
     EXPECT_NE(md.find("| Table 6 | F_peak R1 | 3 of 5 within ±10 % rel (30 cells) | +5.0 % | "
