@@ -134,3 +134,38 @@ TEST(Readme, ReferenceFiguresAreTheCommittedDiffJson) {
         EXPECT_NE(readme.find(w), std::string::npos)
             << "README.md does not say \"" << w << "\", which reports/reference/diff.json does";
 }
+
+// README.md's paragraph on the width: Table 6's R1 offset per particle size, the median over
+// the five slopes of diff.json's rows (the same cells as width-check.txt's "err W1" medians), at
+// one decimal like the summary above: the 7-10 mm range, then 12.5, 14 and 16 mm.
+TEST(Readme, Table6R1OffsetsBySizeAreTheCommittedDiffJson) {
+    const std::string src = BB_SOURCE_DIR;
+    const std::string readme = one_line(slurp(src + "/README.md"));
+    const bb::json::Value diff = bb::json::parse_file(src + "/reports/reference/diff.json");
+    std::map<double, std::vector<double>> by_size;  // diameter (mm) -> relative differences
+    const std::string tail = " R1 F_peak";
+    for (const auto& r : diff.at("rows").array()) {
+        const std::string& key = r.at("key").string();
+        if (r.at("group").string() != "Table 6" || key.rfind("mono-d", 0) != 0 ||
+            key.size() < tail.size() || key.compare(key.size() - tail.size(), tail.size(), tail))
+            continue;
+        if (r.at("difference").is_number())
+            by_size[std::stod(key.substr(6))].push_back(r.at("difference").number());
+    }
+    auto median = [&](double d) -> double {
+        std::vector<double> v = by_size[d];
+        EXPECT_EQ(v.size(), 5u) << d << " mm: one cell per slope";
+        if (v.empty()) return NAN;
+        std::sort(v.begin(), v.end());
+        const size_t n = v.size();
+        return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
+    const double fine[3] = {median(7), median(8), median(10)};
+    const auto [lo, hi] = std::minmax_element(fine, fine + 3);
+    const std::string want = "median over slopes: " + pct(*lo, true) + " to " + pct(*hi, true) +
+                             " % for 7–10 mm, " + pct(median(12.5), true) + ", " +
+                             pct(median(14), true) + " and " + pct(median(16), true) +
+                             " % for 12.5, 14 and 16 mm";
+    EXPECT_NE(readme.find(want), std::string::npos)
+        << "README.md does not say \"" << want << "\", which reports/reference/diff.json does";
+}
