@@ -40,7 +40,7 @@ void fail_on_unusable_results(const std::string& results_dir, const report::Outc
 void register_noise_command(CLI::App& app) {
     struct Opts {
         std::vector<std::string> replicas;
-        std::string set = "noise", profile = "quick", out, verdicts, model;
+        std::string set = "noise", profile = "quick", out, verdicts, model, engine;
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand(
@@ -57,6 +57,9 @@ void register_noise_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--out", o->out,
                     "folder for noise_model.json and noise_model.txt (default: print the text)");
+    cmd->add_option("--engine", o->engine,
+                    "which engine made the runs, in words (default: the revisions the results "
+                    "record)");
     cmd->add_option("--verdicts", o->verdicts,
                     "a diff.json: print its table cells' noise verdicts per quantity instead");
     cmd->add_option(
@@ -99,7 +102,8 @@ void register_noise_command(CLI::App& app) {
         }
         std::vector<std::string> names;
         for (const auto& c : exp::case_set({o->set})) names.push_back(c.name);
-        const auto model = report::noise::build(src, names, o->profile, made);
+        auto model = report::noise::build(src, names, o->profile, made);
+        if (!o->engine.empty()) model.engine = o->engine;
         const std::string text = report::noise::render_text(model);
         if (o->out.empty()) {
             std::cout << text;
