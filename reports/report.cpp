@@ -149,13 +149,14 @@ Inputs load_inputs(const Options& opt) {
     in.fit = read_fit(opt.fit_file.empty() ? (fs::path(opt.results_dir) / "fit.json").string()
                                            : opt.fit_file);
     // Trade study: this run's results first, then the committed copies.
-    in.trade = find_tradeoffs(opt.results_dir, opt.committed_tradeoff_dir);
-    in.conditions = run_conditions(in.cases, in.trade);
-    in.convergence = force_convergence(in.trade);
     if (opt.noise_file.empty())
         in.noise = noise::load_default();
     else if (opt.noise_file != "none")
         in.noise = noise::from_json(json::parse_file(opt.noise_file), opt.noise_file);
+    in.trade = find_tradeoffs(opt.results_dir, opt.committed_tradeoff_dir);
+    if (in.noise) in.trade.noise = std::make_shared<const noise::Model>(*in.noise);
+    in.conditions = run_conditions(in.cases, in.trade);
+    in.convergence = force_convergence(in.trade);
     return in;
 }
 

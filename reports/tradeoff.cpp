@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "catalog.hpp"
 #include "io/error.hpp"
+#include "noise.hpp"
 #include "report.hpp"
 
 #ifndef BB_SOURCE_DIR
@@ -303,6 +305,17 @@ std::string times(std::optional<double> factor) {
     return fmt(f >= 10 ? "%.0f" : f >= 1 ? "%.1f" : "%.2f", f) + "×";
 }
 
+std::optional<double> two_sigma_d(const TradeSet& set, const std::string& case_name,
+                                  const std::string& metric) {
+    if (!set.noise) return std::nullopt;
+    const auto dash = case_name.rfind('-');
+    if (dash == std::string::npos) return std::nullopt;
+    const noise::MetricNoise* mn = set.noise->find(case_name.substr(dash + 1), metric);
+    if (!mn) return std::nullopt;
+    const exp::Case& c = exp::find_case(case_name);
+    return 2 * std::sqrt(2.0) * mn->sigma_for(c.mean_diameter(), c.slope_deg);
+}
+
 std::string profile_measurement(const std::string& profile, const TradeSet& set) {
     std::vector<std::string> measured, pending;
     for (const auto& s : set.studies) {
@@ -314,7 +327,18 @@ std::string profile_measurement(const std::string& profile, const TradeSet& set)
             continue;
         }
         std::string t = "max headline error " + percent(e, false);
-        if (const std::string m = s.max_error_metric(*r); !m.empty()) t += " (" + m + ")";
+        const std::string m = s.max_error_metric(*r);
+        const auto two = m.empty() ? std::nullopt : two_sigma_d(set, s.case_name, m);
+        const auto signed_e = r->error_vs_reference.find(m);
+        if (two && signed_e != r->error_vs_reference.end()) {
+            // "F_R2_peak +11.8 ± 19.0 %": one run against one, 2σ_d from the noise model.
+            const bool seen = std::fabs(signed_e->second) > *two;
+            t = "max headline error " + m + " " + percent(signed_e->second) + " ± " +
+                percent(two, false) + " (2σ of one run against one; " +
+                (seen ? "beyond" : "within") + " the noise)";
+        } else if (!m.empty()) {
+            t += " (" + m + ")";
+        }
         std::optional<double> sp = r->speedup;
         if (!sp) {
             const TradeRung* ref = s.rung(s.reference);

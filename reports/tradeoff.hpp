@@ -4,6 +4,7 @@
 // experiments/tradeoff/<case>.json), the Pareto front of each study, and the measured error of a
 // fidelity profile for the report's header.
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,10 @@
 #include "io/json.hpp"
 
 namespace bb::report {
+
+namespace noise {
+struct Model;
+}
 
 struct TradeRung {
     std::string name, ladder, label, base, status;
@@ -54,6 +59,8 @@ struct TradeSet {
     std::string committed_dir;          // experiments/tradeoff of the source tree (or the override)
     std::vector<TradeStudy> studies;    // one per case, sorted by case name
     std::vector<std::string> problems;  // files that could not be read, with the reason
+    // The noise model the rungs' errors are read against (noise.hpp); null: none.
+    std::shared_ptr<const noise::Model> noise;
     int from_results() const;
     int from_committed() const;
     // One sentence: which of the two places the studies came from.
@@ -96,7 +103,14 @@ std::string times(std::optional<double> factor);
 // The header text for a fidelity profile: per study with a profile rung of that name,
 // "max headline error 24.0 % (F_R1_peak), 5.3× faster than the reference, measured on <case>";
 // "not yet measured" when no study has it done.
+// With set.noise, the worst headline error is signed and carries ± 2σ_d (√2 σ of one run: a rung
+// and the reference are one run each), and says whether the rung is distinguishable from it.
 std::string profile_measurement(const std::string& profile, const TradeSet& set);
+
+// 2σ_d of a rung's error on `metric` of `case_name` by the noise model (√2 σ of one run, twice);
+// nullopt without a model or one for the metric.
+std::optional<double> two_sigma_d(const TradeSet& set, const std::string& case_name,
+                                  const std::string& metric);
 
 // ---- the report section ("Speed against accuracy") -----------------------------------------
 

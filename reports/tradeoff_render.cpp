@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "noise.hpp"
 #include "report.hpp"
 #include "tradeoff.hpp"
 
@@ -227,6 +228,30 @@ void html_other_table(const TradeStudy& s, const StatusNotes& notes, std::ostrin
     h << "</table></div>\n";
 }
 
+// Each done rung's worst headline error against 2σ_d of the noise model (one run against one):
+// which rungs the data tell from the reference and which they do not. Empty without a model.
+std::string noise_sentence(const TradeSet& set, const TradeStudy& s) {
+    if (!set.noise) return "";
+    std::string beyond, within;
+    for (const auto& r : s.rungs) {
+        if (!r.done() || s.is_reference(r)) continue;
+        const std::string m = s.max_error_metric(r);
+        const auto e = r.error_vs_reference.find(m);
+        const auto two = m.empty() ? std::nullopt : two_sigma_d(set, s.case_name, m);
+        if (!two || e == r.error_vs_reference.end()) continue;
+        const std::string t =
+            r.name + " (" + m + " " + percent(e->second) + " ± " + percent(two, false) + ")";
+        std::string& into = std::fabs(e->second) > *two ? beyond : within;
+        into += (into.empty() ? "" : ", ") + t;
+    }
+    if (beyond.empty() && within.empty()) return "";
+    return "Against the noise model (each rung and the reference are one run each: 2σ_d = 2√2 σ "
+           "of one run, σ at the '" +
+           set.noise->profile + "' profile): distinguishable from the reference: " +
+           (beyond.empty() ? std::string("none") : beyond) +
+           "; within the noise: " + (within.empty() ? std::string("none") : within) + ".";
+}
+
 // The front as one line, with the seed-to-seed scatter when realisation rungs ran.
 std::string front_sentence(const TradeStudy& s) {
     std::string fr;
@@ -368,6 +393,8 @@ std::string tradeoff_html(const TradeSet& set, const std::map<std::string, Trade
         html_headline_table(s, notes, h);
         html_other_table(s, notes, h);
         h << "<p>" << html_escape(front_sentence(s)) << "</p>\n";
+        if (const std::string n = noise_sentence(set, s); !n.empty())
+            h << "<p>" << html_escape(n) << "</p>\n";
         html_figure(s, figures, plots_message, h);
     }
     return h.str();
@@ -391,6 +418,7 @@ std::string tradeoff_markdown(const TradeSet& set,
         md_headline_table(s, notes, md);
         md_other_table(s, notes, md);
         md << "\n" << front_sentence(s) << "\n\n";
+        if (const std::string n = noise_sentence(set, s); !n.empty()) md << n << "\n\n";
         auto f = figures.find(s.case_name);
         if (f != figures.end() && f->second.ok)
             md << "![Pareto plot, " << s.case_name << "](plots/" << f->second.file << ")\n";

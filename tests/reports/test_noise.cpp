@@ -17,6 +17,7 @@
 #include "reference_tables.hpp"
 #include "report.hpp"
 #include "summary_stats.hpp"
+#include "tradeoff.hpp"
 
 namespace {
 
@@ -320,6 +321,36 @@ TEST(NoiseModelFile, CommittedModelIsCurrent) {
         EXPECT_EQ(p->dof, mn.pooled.dof) << mn.metric;
     }
     EXPECT_GT(checked, 100);
+}
+
+}  // namespace
+
+namespace {
+
+// The trade study's profile line reads the worst headline error against 2σ_d = 2√2 σ of one run
+// (the rung and the reference are one run each): +11.8 % against σ = 10 % is within the noise
+// (2σ_d = 28.3 %), against σ = 3 % beyond it (8.5 %).
+TEST(NoiseTrade, ProfileLineCarriesTwoSigmaAndSaysWhetherTheErrorIsBeyondIt) {
+    bb::report::TradeStudy s;
+    s.case_name = "mono-d10-a35-baffle";
+    s.reference = "paper";
+    s.headline_metrics = {"F_R1_peak", "F_R2_peak"};
+    bb::report::TradeRung ref, quick;
+    ref.name = "paper", ref.status = "done", ref.ladder = "profile", ref.wall_time = 100;
+    quick.name = "quick", quick.status = "done", quick.ladder = "profile", quick.wall_time = 10;
+    quick.error_vs_reference = {{"F_R1_peak", 0.048}, {"F_R2_peak", 0.118}};
+    s.rungs = {ref, quick};
+    bb::report::TradeSet set;
+    set.studies = {s};
+    EXPECT_EQ(bb::report::profile_measurement("quick", set).find("±"), std::string::npos);
+    set.noise = std::make_shared<const nz::Model>(flat_model(0.02, 0.10));
+    const std::string wide = bb::report::profile_measurement("quick", set);
+    EXPECT_NE(wide.find("F_R2_peak +11.8 % ± 28.3 %"), std::string::npos) << wide;
+    EXPECT_NE(wide.find("within the noise"), std::string::npos) << wide;
+    set.noise = std::make_shared<const nz::Model>(flat_model(0.02, 0.03));
+    const std::string tight = bb::report::profile_measurement("quick", set);
+    EXPECT_NE(tight.find("± 8.5 %"), std::string::npos) << tight;
+    EXPECT_NE(tight.find("beyond the noise"), std::string::npos) << tight;
 }
 
 }  // namespace
