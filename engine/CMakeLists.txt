@@ -2,7 +2,8 @@
 #  io/      small file helpers shared by every stage (CSV, JSON, HDF5, user errors)
 #  src/     particles, contact laws, neighbour search, walls, boundaries, integrator
 #  cli/     the `scene` and `bench` subcommands
-add_library(bb_io io/json.cpp io/csv.cpp io/h5.cpp io/overlaps.cpp io/partial_files.cpp)
+add_library(bb_io io/json.cpp io/csv.cpp io/h5.cpp io/overlaps.cpp io/partial_files.cpp
+            io/atomic_write.cpp)
 target_include_directories(bb_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bb_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(bb_io PUBLIC ${HDF5_C_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 #include "io/json.hpp"
 #include "model.hpp"
@@ -284,9 +285,11 @@ Outcome run(const Options& opt) {
     res.diff_json = (out / "diff.json").string();
     json::write_file(res.diff_json, diff_json(in, res));
     res.report_md = (out / "report.md").string();
-    std::ofstream(res.report_md) << detail::render_markdown(opt, in, res, plots);
+    io::write_file_atomically(res.report_md, detail::render_markdown(opt, in, res, plots),
+                              "the report");
     res.index_html = (out / "index.html").string();
-    std::ofstream(res.index_html) << detail::render_html(opt, in, res, plots, plots_dir);
+    io::write_file_atomically(res.index_html, detail::render_html(opt, in, res, plots, plots_dir),
+                              "the report");
     return res;
 }
 

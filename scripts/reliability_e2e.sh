@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# Reliability end-to-end (CTest `reliability_e2e`, issue 15): the real program under a full disk,
-# SIGTERM and SIGKILL to a sweep, and a second sweep on a folder a first one is running in.
-# Smoke fidelity, one thread, runs cut short: about half a minute.
+# Reliability end-to-end (CTest `reliability_e2e`, issues 15 and 28): the real program under a
+# full disk (a file-size limit, and a real small tmpfs where this machine allows a mount), SIGTERM
+# and SIGKILL to a sweep, and a second sweep on a folder a first one is running in.
+# Smoke fidelity, one thread, runs cut short: about a minute.
 set -euo pipefail
 BIN=$1
 WORK=$(mktemp -d)
 started=()
+mounted=""
 cleanup() {
   for p in "${started[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  [ -z "$mounted" ] || umount "$mounted" 2>/dev/null || true
   rm -rf "$WORK"
 }
 trap cleanup EXIT
@@ -114,4 +117,85 @@ grep -q "running elsewhere" "$WORK/second.out" || fail "second sweep: did not sa
 kill -TERM "$sweep_pid"
 wait "$sweep_pid" 2>/dev/null || true
 echo "4. second sweep: refused, live log intact"
+
+# 5. Issue 28, item 1: the outputs that are not HDF5 (packing --csv, report --out) on a full disk.
+#    A write is refused with rc 2 and the system's reason, the previous files stay byte for byte
+#    and no temporary file is left. First under a file-size limit, then on a real small tmpfs
+#    where this machine allows a mount.
+# The md5 of every file in folder $1.
+sums_of() { (cd "$1" && md5sum -- * 2>/dev/null) || true; }
+# `$@` under a file-size limit of $LIMIT_KB kB, output to $WORK/$OUT; sets rc.
+limited() {
+  set +e
+  (trap '' XFSZ; ulimit -f "$LIMIT_KB"; exec "$@") >"$WORK/$OUT" 2>&1
+  rc=$?
+  set -e
+}
+# Output $WORK/$1 and folder $2 after a refused write: rc 2, reason $3, files as $4, no temporary.
+expect_refused() {
+  [ "$rc" -eq 2 ] || fail "$1: rc $rc, expected 2"
+  grep -q "cannot write.*($3).*$5" "$WORK/$1" || fail "$1: no reason given"
+  [ "$(sums_of "$2")" = "$4" ] || fail "$1: a previous file was replaced or a partial one left"
+  ! ls -a "$2" | grep -q '\.part\|\.tmp' || fail "$1: a temporary file was left: $(ls "$2")"
+}
+mkdir -p "$WORK/empty" "$WORK/csv" "$WORK/rep"
+cp "$WORK/packing.csv" "$WORK/csv/packing.csv"
+"$BIN" report --no-plots --results "$WORK/empty" --out "$WORK/rep" >"$WORK/rep1.out" 2>&1 || fail "report"
+csv_sums=$(sums_of "$WORK/csv")
+rep_sums=$(sums_of "$WORK/rep")
+LIMIT_KB=8 OUT=csv2.out limited "$BIN" packing "$CASE" --fidelity smoke --cache "$C" \
+  --csv "$WORK/csv/packing.csv" --threads 1
+expect_refused csv2.out "$WORK/csv" "File too large" "$csv_sums" "previous file is kept"
+LIMIT_KB=8 OUT=rep2.out limited "$BIN" report --no-plots --results "$WORK/empty" --out "$WORK/rep"
+expect_refused rep2.out "$WORK/rep" "File too large" "$rep_sums" "previous file is kept"
+echo "5. file-size limit: packing --csv and report refused, previous files kept"
+
+# 6. The same on a real tmpfs, which fills across files (ENOSPC): where mounting is not allowed
+#    (not root, a container without CAP_SYS_ADMIN) this part says so and is skipped.
+TM=$WORK/tmpfs
+mkdir -p "$TM"
+if ! mount -t tmpfs -o size=1600k tmpfs "$TM" 2>"$WORK/mount.err"; then
+  echo "6. SKIP: cannot mount a small tmpfs here ($(head -n 1 "$WORK/mount.err")): the full-disk checks above used a file-size limit only"
+else
+  mounted=$TM
+  # Leaves $1 kB free on the tmpfs (a filler file, removed by unfill).
+  fill_to() {
+    local avail
+    avail=$(df --output=avail -k "$TM" | tail -n 1)
+    [ "$avail" -gt "$1" ] || return 0
+    dd if=/dev/zero of="$TM/fill.$RANDOM" bs=1k count=$((avail - $1)) 2>/dev/null || true
+  }
+  unfill() { rm -f "$TM"/fill.*; }
+  # A fresh report on a disk with 600 kB free (the issue's case: diff.json fits, report.md does
+  # not): refused, and no report.md or index.html, whole or partial, is left.
+  mkdir -p "$TM/rep" && fill_to 600
+  set +e; "$BIN" report --no-plots --results "$WORK/empty" --out "$TM/rep" >"$WORK/rep3.out" 2>&1; rc=$?; set -e
+  [ "$rc" -eq 2 ] || fail "tmpfs report: rc $rc, expected 2"
+  grep -q "cannot write the report.*(No space left on device).*no file was written" "$WORK/rep3.out" ||
+    fail "tmpfs report: no reason given"
+  [ ! -e "$TM/rep/report.md" ] && [ ! -e "$TM/rep/index.html" ] || fail "tmpfs report: a partial report was left"
+  ! ls -a "$TM/rep" | grep -q '\.part\|\.tmp' || fail "tmpfs report: a temporary file was left"
+  # A disk holding an older report and an older packing, then filled: both kept byte for byte.
+  unfill
+  "$BIN" report --no-plots --results "$WORK/empty" --out "$TM/rep" >"$WORK/rep4.out" 2>&1 || fail "tmpfs report with room"
+  mkdir -p "$TM/csv" && cp "$WORK/packing.csv" "$TM/csv/packing.csv"
+  rep_sums=$(sums_of "$TM/rep")
+  csv_sums=$(sums_of "$TM/csv")
+  fill_to 0
+  set +e; "$BIN" report --no-plots --results "$WORK/empty" --out "$TM/rep" >"$WORK/rep5.out" 2>&1; rc=$?; set -e
+  expect_refused rep5.out "$TM/rep" "No space left on device" "$rep_sums" "previous file is kept"
+  set +e
+  "$BIN" packing "$CASE" --fidelity smoke --cache "$C" --csv "$TM/csv/packing.csv" --threads 1 >"$WORK/csv3.out" 2>&1
+  rc=$?
+  set -e
+  expect_refused csv3.out "$TM/csv" "No space left on device" "$csv_sums" "previous file is kept"
+  # An HDF5 output on the full disk: the library creates its part file, then fails; none is left.
+  set +e; "$BIN" scene "$WORK/scene.json" --out "$TM/scene.h5" >"$WORK/scene3.out" 2>&1; rc=$?; set -e
+  [ "$rc" -eq 2 ] || fail "tmpfs scene: rc $rc, expected 2"
+  [ ! -e "$TM/scene.h5.part" ] && [ ! -e "$TM/scene.h5" ] || fail "tmpfs scene: a part file was left"
+  rm -rf "$TM/rep" "$TM/csv"
+  unfill
+  umount "$TM" && mounted=""
+  echo "6. tmpfs: report refused with nothing partial left, the older report and packing kept, no HDF5 part left"
+fi
 echo "reliability_e2e: OK"

@@ -286,6 +286,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), part_(path_ +
     try {
         file_ = File::create(part_);
     } catch (...) {
+        std::remove(part_.c_str());  // a failed create may leave an empty file
         io::drop_partial_file(part_);
         throw;
     }

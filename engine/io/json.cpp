@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 
 namespace bb::json {
@@ -193,15 +194,7 @@ void check_keys(const Value& object, const std::vector<std::string>& allowed,
 }
 
 void write_file(const std::string& path, const Value& value, int indent) {
-    std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp);
-        if (!out) throw UserError("cannot write '" + path + "'");
-        out << dump(value, indent);
-        if (!out) throw UserError("write failed for '" + path + "'");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-        throw UserError("cannot rename '" + tmp + "' to '" + path + "'");
+    io::write_file_atomically(path, dump(value, indent));
 }
 
 }  // namespace bb::json

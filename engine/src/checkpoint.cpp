@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "bb/engine/simulation.hpp"
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 
 namespace bb::engine {
@@ -343,17 +344,7 @@ void Simulation::restore_state(std::string_view bytes) {
 }
 
 void Simulation::save_state_file(const std::string& path) const {
-    const std::string bytes = save_state();
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-        if (!f) throw UserError("cannot write simulation state '" + tmp + "'");
-        f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        if (!f) throw UserError("cannot write simulation state '" + tmp + "' (disk full?)");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw UserError("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+    io::write_file_atomically(path, save_state(), "the simulation state");
 }
 
 void Simulation::restore_state_file(const std::string& path) {

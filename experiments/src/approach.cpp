@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "bytes.hpp"
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 #include "run.hpp"
 
@@ -73,7 +74,7 @@ void write_approach(const std::string& path, const Approach& a) {
     open_frame(w, kFrame);
     put_approach(w, a);
     close_frame(w, kFrame);
-    write_file_atomically(path, w.bytes, "shared approach");
+    io::write_file_atomically(path, w.bytes, "the shared approach");
 }
 
 std::optional<Approach> read_approach(const std::string& path, const std::string& key,

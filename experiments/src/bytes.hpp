@@ -100,10 +100,8 @@ void close_frame(ByteWriter& w, const Frame& f);
 void open_frame(ByteReader& r, const Frame& f);
 void close_frame(ByteReader& r, const Frame& f);
 
-// Writes `bytes` to `path` atomically (a temporary file beside it, then a rename): a killed
-// writer leaves the previous file or none, never a partial one. `what` names the file in errors.
-void write_file_atomically(const std::string& path, const std::string& bytes,
-                           const std::string& what);
+// A cache file is written with io::write_file_atomically (io/atomic_write.hpp).
+
 // The whole file; false when it cannot be opened.
 bool read_whole_file(const std::string& path, std::string& bytes);
 

@@ -17,6 +17,7 @@
 #include "cli/checks.hpp"
 #include "estimate.hpp"
 #include "flume.hpp"
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 #include "process.hpp"
 #include "reference.hpp"
@@ -160,13 +161,14 @@ void add_packing(CLI::App& app) {
         const Case& c = find_case(*pcase);
         check_run(c, fidelity_for(*po), *po);
         const Packing p = settled_packing(c, fidelity_for(*po), po->cache_dir, po->threads, true);
-        FILE* f = std::fopen(csv_out->c_str(), "w");
-        if (!f) throw UserError("cannot write '" + *csv_out + "'");
-        std::fprintf(f, "id,x,y,z,radius\n");
-        for (size_t i = 0; i < p.pos.size(); ++i)
-            std::fprintf(f, "%zu,%.9g,%.9g,%.9g,%.9g\n", i, p.pos[i].x, p.pos[i].y, p.pos[i].z,
-                         p.radius[i]);
-        std::fclose(f);
+        std::string csv = "id,x,y,z,radius\n";
+        for (size_t i = 0; i < p.pos.size(); ++i) {
+            char line[160];
+            std::snprintf(line, sizeof line, "%zu,%.9g,%.9g,%.9g,%.9g\n", i, p.pos[i].x, p.pos[i].y,
+                          p.pos[i].z, p.radius[i]);
+            csv += line;
+        }
+        io::write_file_atomically(*csv_out, csv, "the packing CSV");
         std::printf("wrote %s: %zu spheres, block height %.3f m, settled in %.2f s\n",
                     csv_out->c_str(), p.pos.size(), p.height, p.settle_time);
     });

@@ -11,6 +11,7 @@
 #include "catalog.hpp"
 #include "fidelity.hpp"
 #include "hash.hpp"
+#include "io/atomic_write.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "reference_tables.hpp"
@@ -77,14 +78,7 @@ std::string num(double v, const char* f = "%.6g") {
 }
 
 void write_text(const fs::path& p, const std::string& text) {
-    const fs::path part = p.string() + ".part";
-    {
-        std::ofstream out(part, std::ios::binary);
-        out << text;
-        out.flush();
-        if (!out) throw UserError("cannot write '" + part.string() + "'");
-    }
-    fs::rename(part, p);
+    io::write_file_atomically(p.string(), text);
 }
 
 struct CasesTable {

@@ -11,6 +11,7 @@
 
 #include "flume.hpp"
 #include "hash.hpp"
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 #include "io/h5.hpp"
 #include "paper.hpp"
@@ -109,10 +110,7 @@ void write_xdmf(const std::string& h5_path, const RunRecord& r) {
     }
     x += "</Grid>\n</Domain>\n</Xdmf>\n";
     const std::string path = std::filesystem::path(h5_path).replace_extension(".xdmf").string();
-    FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) throw UserError("cannot write " + path);
-    std::fputs(x.c_str(), f);
-    std::fclose(f);
+    io::write_file_atomically(path, x, "the XDMF");
 }
 
 bool result_is_current(const std::string& path, const Case& c, const Fidelity& f) {

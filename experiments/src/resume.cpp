@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "bytes.hpp"
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 #include "run.hpp"
 
@@ -41,7 +42,7 @@ void write_checkpoint(const std::string& path, const RunCheckpoint& k) {
     w.pod(static_cast<uint8_t>(k.branched_from.has_value()));
     if (k.branched_from) put_approach(w, *k.branched_from);
     close_frame(w, kFrame);
-    write_file_atomically(path, w.bytes, "run checkpoint");
+    io::write_file_atomically(path, w.bytes, "the run checkpoint");
 }
 
 std::optional<RunCheckpoint> read_checkpoint(const std::string& path, const std::string& key,

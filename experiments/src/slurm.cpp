@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 #include "process.hpp"
 
@@ -45,17 +46,7 @@ std::string absolute_path(const std::string& p) {
 }
 
 void write_file(const fs::path& path, const std::string& text, bool executable) {
-    const fs::path tmp = path.string() + ".part";
-    {
-        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-        f << text;
-        f.close();
-        if (!f) throw UserError("cannot write " + tmp.string());
-    }
-    if (executable)
-        fs::permissions(tmp, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
-                        fs::perm_options::add);
-    fs::rename(tmp, path);
+    io::write_file_atomically(path.string(), text, "", executable ? 0777 : 0666);
 }
 
 // The #SBATCH lines both scripts share after their own ones.

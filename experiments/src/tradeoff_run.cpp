@@ -169,8 +169,7 @@ void run_tradeoff(const TradeRequest& to) {
         const std::string path =
             (std::filesystem::path(to.out) / c->name / "tradeoff.json").string();
         std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-        json::write_file(path + ".part", t);
-        std::filesystem::rename(path + ".part", path);
+        json::write_file(path, t);
         std::printf("\n%s\nwrote %s\n", tradeoff_table(t).c_str(), path.c_str());
     }
 }

@@ -134,3 +134,31 @@ TEST(AtomicCommit, AFolderThatIsAFileIsAClearError) {
     }
     fs::remove_all(file.parent_path());
 }
+
+// Issue 28, item 1: on a disk already full the HDF5 library creates the part file and then fails
+// to write its superblock; the empty part file used to stay beside the result.
+TEST(AtomicCommit, ACreateThatFailsLeavesNoEmptyPart) {
+    const fs::path path = scratch("full_at_create.h5");
+    const pid_t pid = fork();
+    if (pid == 0) {
+        std::signal(SIGXFSZ, SIG_IGN);
+        const rlimit rl{0, 0};
+        setrlimit(RLIMIT_FSIZE, &rl);
+        int code = 0;
+        try {
+            h5::AtomicFile out(path.string());
+            out.file().attr("complete", 1LL);
+            out.commit();
+        } catch (const UserError&) {
+            code = 2;
+        }
+        _exit(code);
+    }
+    int st = 0;
+    waitpid(pid, &st, 0);
+    ASSERT_TRUE(WIFEXITED(st));
+    EXPECT_EQ(WEXITSTATUS(st), 2);
+    EXPECT_FALSE(fs::exists(path.string() + ".part"));
+    EXPECT_FALSE(fs::exists(path));
+    fs::remove_all(path.parent_path());
+}
