@@ -118,10 +118,11 @@ kill -TERM "$sweep_pid"
 wait "$sweep_pid" 2>/dev/null || true
 echo "4. second sweep: refused, live log intact"
 
-# 5. Issue 28, item 1: the outputs that are not HDF5 (packing --csv, report --out) on a full disk.
-#    A write is refused with rc 2 and the system's reason, the previous files stay byte for byte
-#    and no temporary file is left. First under a file-size limit, then on a real small tmpfs
-#    where this machine allows a mount.
+# 5. Issue 28, items 1-3: the outputs that are not HDF5 (packing --csv, report --out) and a run's
+#    checkpoint on a full disk. A write is refused with rc 2 and the system's reason, the previous
+#    files stay byte for byte and no temporary file is left; a checkpoint that cannot be written is
+#    warned about once and the run goes on to its result. First under a file-size limit, then on a
+#    real small tmpfs where this machine allows a mount.
 # The md5 of every file in folder $1.
 sums_of() { (cd "$1" && md5sum -- * 2>/dev/null) || true; }
 # `$@` under a file-size limit of $LIMIT_KB kB, output to $WORK/$OUT; sets rc.
@@ -138,6 +139,19 @@ expect_refused() {
   [ "$(sums_of "$2")" = "$4" ] || fail "$1: a previous file was replaced or a partial one left"
   ! ls -a "$2" | grep -q '\.part\|\.tmp' || fail "$1: a temporary file was left: $(ls "$2")"
 }
+# A run that checkpoints at every sample, started by `$@`; rc 0, warned once, its result written,
+# nothing left.
+checkpoint_run() {
+  "$@" "$BIN" run "$CASE" --fidelity smoke --out "$CK" --cache "$C" --threads 1 --max-time 0.3 \
+    --checkpoint-every 0.00001 --no-shared-approach >"$WORK/$OUT" 2>&1 || rc=$?
+}
+expect_run_on() {
+  [ "$rc" -eq 0 ] || fail "$1: rc $rc, expected 0 (a checkpoint is an optimisation)"
+  [ "$(grep -c "warning: cannot write the run checkpoint.*($2)" "$WORK/$1")" -eq 1 ] ||
+    fail "$1: the failed checkpoint was not warned about exactly once"
+  [ -f "$CK/$CASE.h5" ] || fail "$1: no result"
+  ! ls -a "$CK" | grep -q '\.part\|\.tmp\|\.resume' || fail "$1: left $(ls "$CK")"
+}
 mkdir -p "$WORK/empty" "$WORK/csv" "$WORK/rep"
 cp "$WORK/packing.csv" "$WORK/csv/packing.csv"
 "$BIN" report --no-plots --results "$WORK/empty" --out "$WORK/rep" >"$WORK/rep1.out" 2>&1 || fail "report"
@@ -148,7 +162,11 @@ LIMIT_KB=8 OUT=csv2.out limited "$BIN" packing "$CASE" --fidelity smoke --cache 
 expect_refused csv2.out "$WORK/csv" "File too large" "$csv_sums" "previous file is kept"
 LIMIT_KB=8 OUT=rep2.out limited "$BIN" report --no-plots --results "$WORK/empty" --out "$WORK/rep"
 expect_refused rep2.out "$WORK/rep" "File too large" "$rep_sums" "previous file is kept"
-echo "5. file-size limit: packing --csv and report refused, previous files kept"
+# Room for the result (45 kB) but not for a checkpoint (its 2,402 spheres' state, > 200 kB).
+rc=0
+CK=$WORK/ck OUT=ck1.out checkpoint_run bash -c 'trap "" XFSZ; ulimit -f 120; exec "$@"' limit
+CK=$WORK/ck expect_run_on ck1.out "File too large"
+echo "5. file-size limit: packing --csv and report refused, previous files kept; checkpoint warned once, the run finished"
 
 # 6. The same on a real tmpfs, which fills across files (ENOSPC): where mounting is not allowed
 #    (not root, a container without CAP_SYS_ADMIN) this part says so and is skipped.
@@ -193,9 +211,15 @@ else
   set +e; "$BIN" scene "$WORK/scene.json" --out "$TM/scene.h5" >"$WORK/scene3.out" 2>&1; rc=$?; set -e
   [ "$rc" -eq 2 ] || fail "tmpfs scene: rc $rc, expected 2"
   [ ! -e "$TM/scene.h5.part" ] && [ ! -e "$TM/scene.h5" ] || fail "tmpfs scene: a part file was left"
+  # Results on the tmpfs with 120 kB free: the result fits, a checkpoint does not.
+  unfill
   rm -rf "$TM/rep" "$TM/csv"
+  fill_to 120
+  rc=0
+  CK=$TM/ck OUT=ck2.out checkpoint_run env
+  CK=$TM/ck expect_run_on ck2.out "No space left on device"
   unfill
   umount "$TM" && mounted=""
-  echo "6. tmpfs: report refused with nothing partial left, the older report and packing kept, no HDF5 part left"
+  echo "6. tmpfs: report refused with nothing partial left, the older report and packing kept, no HDF5 part left; checkpoint warned once, the run finished"
 fi
 echo "reliability_e2e: OK"

@@ -181,6 +181,7 @@ struct Checkpoints {
     // was started from (what the run needs to its end: the approach's cost and time).
     std::optional<Approach> branched_from;
     std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+    bool warned = false;  // a checkpoint could not be written (said once)
 };
 constexpr const char* kHalted = "halted after a checkpoint (tests)";
 
@@ -206,7 +207,18 @@ bool maybe_checkpoint(Checkpoints& ck, const FlumeScene& scene, const Probes& pr
     k.approach_pending = !sh.save_path.empty();
     k.approach_samples = sh.samples;
     k.branched_from = ck.branched_from;
-    write_checkpoint(ck.path, k);
+    // A checkpoint only saves time on a rerun: one that cannot be written (a full disk) never
+    // stops the run. The writer has removed its temporary file; the next interval tries again.
+    try {
+        write_checkpoint(ck.path, k);
+    } catch (const UserError& e) {
+        if (!ck.warned)
+            std::printf(
+                "  warning: %s; the run goes on without it (a rerun after a kill starts "
+                "from an earlier checkpoint or the release)\n",
+                e.what());
+        ck.warned = true;
+    }
     ck.last = std::chrono::steady_clock::now();
     return halt;
 }
@@ -243,9 +255,18 @@ void maybe_save_approach(Sharing& sh, const FlumeScene& scene, Probes& probes,
     a.time_neighbour = st.time_neighbor;
     a.time_integrate = st.time_integrate;
     a.rebuilds = static_cast<double>(st.rebuilds);
-    write_approach(sh.save_path, a);
-    std::printf("  saved the shared approach at t = %.3f s for the baffle twin: %s\n", a.t_branch,
-                sh.save_path.c_str());
+    // The approach only saves the twin's time: one that cannot be written (a full disk) never
+    // stops this run; the twin then runs from the release.
+    try {
+        write_approach(sh.save_path, a);
+        std::printf("  saved the shared approach at t = %.3f s for the baffle twin: %s\n",
+                    a.t_branch, sh.save_path.c_str());
+    } catch (const UserError& e) {
+        std::printf(
+            "  warning: %s; the run goes on, and its baffle twin will start from the "
+            "release\n",
+            e.what());
+    }
     sh.save_path.clear();
 }
 

@@ -9,8 +9,10 @@
 
 #include "../limited_disk.hpp"
 #include "approach.hpp"
+#include "resume.hpp"
 #include "run.hpp"
 #include "scratch.hpp"
+#include "smoke_runs.hpp"
 
 namespace fs = std::filesystem;
 using namespace bb;
@@ -63,3 +65,38 @@ TEST(OutputWrites, AnApproachOnAFullDiskIsRefusedWithItsReasonAndLeavesNoTempora
     fs::remove_all(dir);
 }
 
+// Item 3: a checkpoint or a shared approach is an optimisation. One that cannot be written (a full
+// disk) used to kill the run and leave its temporary file, one more with every rerun; now the run
+// warns once for each, leaves no temporary file and goes on.
+TEST(OutputWrites, ACheckpointOrApproachThatCannotBeWrittenWarnsOnceAndTheRunGoesOn) {
+    const fs::path dir = scratch_dir("checkpoint_full");
+    const fs::path cache = dir / "cache";
+    const Case& c = find_case("mono-d10-a35-free");
+    // With room: the packing is settled and cached, and one checkpoint shows its size.
+    RunOptions warm = smoke_options(dir / "warm", cache);
+    warm.halt_after_checkpoint_at = 0.05;
+    run_case(c, warm);
+    const auto checkpoint = fs::file_size(resume_path(warm.out_dir, c));
+    ASSERT_GT(checkpoint, 20000u);
+    // Then a run that checkpoints at every sample and saves its approach (at ~0.78 s) on a disk
+    // with room for half a checkpoint; it stops after the checkpoint at 0.8 s (tests only).
+    RunOptions o = smoke_options(dir / "out", cache);
+    o.checkpoint_interval = 1e-9;
+    o.halt_after_checkpoint_at = 0.8;
+    fs::create_directories(o.out_dir);
+    const fs::path log = dir / "stdout";
+    EXPECT_EQ(in_full_disk_child([&] { run_case(c, o); }, checkpoint / 2, {}, log.string()), kWrote)
+        << read_all(log);
+    const std::string out = read_all(log);
+    const auto count = [&](const std::string& s) {
+        size_t n = 0;
+        for (size_t at = out.find(s); at != std::string::npos; at = out.find(s, at + 1)) ++n;
+        return n;
+    };
+    EXPECT_EQ(count("warning: cannot write the run checkpoint"), 1u) << out;
+    EXPECT_EQ(count("File too large"), 2u) << out;
+    EXPECT_EQ(count("warning: cannot write the shared approach"), 1u) << out;
+    for (const std::string& name : names_in(o.out_dir))  // the run's lock file stays, as always
+        EXPECT_EQ(name, c.name + ".h5.lock") << "left behind";
+    fs::remove_all(dir);
+}
