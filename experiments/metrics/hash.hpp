@@ -19,6 +19,7 @@ class Fnv64 {
         }
     }
     void add(const std::string& s) { add(s.data(), s.size()); }
+    uint64_t value() const { return h_; }
     std::string hex() const {
         char buf[17];
         std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));

@@ -16,7 +16,7 @@ namespace {
 // an approach is a cache of one results folder, not an exchange format.
 constexpr Frame kFrame = {{'b', 'b', 'a', 'p', 'p', 'r', 'c', 'h'},
                           {'b', 'b', 'a', 'p', 'e', 'n', 'd', '\0'},
-                          1,
+                          2,  // 2: with the checksum
                           "an approach file"};
 
 }  // namespace

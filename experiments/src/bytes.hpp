@@ -79,14 +79,17 @@ class ByteReader {
         return n;
     }
     bool at_end() const { return pos_ == b_.size(); }
+    const std::string& buffer() const { return b_; }
 
   private:
     const std::string& b_;
     size_t pos_ = 0;
 };
 
-// The frame of a cache file: an 8-byte magic and a uint32 format version before its fields, an
-// 8-byte trailer after them (a file cut short has none).
+// The frame of a cache file: an 8-byte magic and a uint32 format version before its fields; after
+// them the checksum of everything before it (FNV-1a 64, the results file's rule, as a uint64) and
+// an 8-byte trailer (a file cut short has none). An edited or damaged byte anywhere, a sphere's
+// radius in the engine state as much as a length, fails the checksum.
 struct Frame {
     char magic[8];
     char trailer[8];
@@ -96,7 +99,8 @@ struct Frame {
 void open_frame(ByteWriter& w, const Frame& f);
 void close_frame(ByteWriter& w, const Frame& f);
 // bb::UserError "not <what>" or "another format version"; "no trailer" when the trailer is
-// not there or bytes follow it.
+// not there; "its data do not match its checksum" when a byte was changed. open_frame checks the
+// whole buffer before any field is read; close_frame checks that the fields end at the checksum.
 void open_frame(ByteReader& r, const Frame& f);
 void close_frame(ByteReader& r, const Frame& f);
 

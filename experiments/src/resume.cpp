@@ -16,7 +16,7 @@ namespace {
 // cache of one results folder.
 constexpr Frame kFrame = {{'b', 'b', 'r', 'e', 's', 'u', 'm', 'e'},
                           {'b', 'b', 'r', 's', 'e', 'n', 'd', '\0'},
-                          1,
+                          2,  // 2: with the checksum
                           "a run checkpoint"};
 }  // namespace
 

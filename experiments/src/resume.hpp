@@ -7,9 +7,10 @@
 // the wall clock spent so far. Run again with the same parameters by the same program, the case
 // continues from there, and its result is bitwise the one of an uninterrupted run (test
 // RunResume.AResumedRunIsBitwiseTheUninterruptedOne); only the wall-clock attributes and
-// `resumes` tell them apart. A checkpoint of other parameters, of another program revision, or
-// one that is not whole is not used (the run starts from the release and says why). The file is
-// written atomically and removed once the results file is written.
+// `resumes` tell them apart. A checkpoint of other parameters, of another program revision, one
+// that is not whole or one whose checksum fails (bytes.hpp) is not used (the run starts from the
+// release and says why). The file is written atomically and removed once the results file is
+// written.
 #include <array>
 #include <optional>
 #include <string>

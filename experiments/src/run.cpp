@@ -426,7 +426,8 @@ std::optional<Approach> find_approach(const Case& c, const Fidelity& f, const Ru
             std::printf("  starting from the shared approach %s (t = %.3f s, saved by %s)\n",
                         path.c_str(), a->t_branch, a->revision.c_str());
         else if (!why.empty())
-            std::printf("  not using the shared approach %s: %s\n", path.c_str(), why.c_str());
+            std::printf("  not using the shared approach %s: %s; starting from the release\n",
+                        path.c_str(), why.c_str());
     }
     return a;
 }
