@@ -25,15 +25,48 @@ std::string reference_dir(const std::string& override_dir) {
     if (dir.empty()) dir = BB_REFERENCE_DIR;
     if (!std::filesystem::is_directory(dir))
         throw UserError("reference tables folder '" + dir + "' does not exist");
+    check_folder(dir);
     return dir;
 }
 
+void check_folder(const std::string& dir) {
+    load_all(dir);
+    if (std::filesystem::exists(std::filesystem::path(dir) / "tolerances.csv"))
+        load_tolerances(dir);
+}
+
+namespace {
+
+std::string at_line(const std::string& path, int line) {
+    return path + ":" + std::to_string(line) + ": ";
+}
+
+// A number field that must be finite when given (strtod reads nan, inf and 1e400 as numbers).
+double finite(const csv::Table& t, size_t i, const std::string& column, bool required) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double v = required ? t.number(i, column) : t.number_or(i, column, nan);
+    if ((required || !t.field(i, column).empty()) && !std::isfinite(v))
+        throw UserError(at_line(t.source, t.line_of_row[i]) + "column '" + column + "': '" +
+                        t.field(i, column) + "' is not a finite number");
+    return v;
+}
+
+// The file at `path`, refused when missing or without rows.
+csv::Table read_table(const std::string& path, const std::string& what) {
+    if (!std::filesystem::is_regular_file(path))
+        throw UserError(what + " '" + path + "' is missing (restore it from the repository)");
+    csv::Table t = csv::read_file(path);
+    if (t.size() == 0) throw UserError(what + " '" + path + "' has no rows (a header only)");
+    return t;
+}
+
+}  // namespace
+
 std::vector<Row> load(const std::string& file_name, const std::string& dir) {
     const std::string path = (std::filesystem::path(dir) / file_name).string();
-    csv::Table t = csv::read_file(path);
+    const csv::Table t = read_table(path, "reference table");
     std::vector<Row> out;
     out.reserve(t.size());
-    const double nan = std::numeric_limits<double>::quiet_NaN();
     for (size_t i = 0; i < t.size(); ++i) {
         Row r;
         r.source = t.field(i, "source");
@@ -43,13 +76,44 @@ std::vector<Row> load(const std::string& file_name, const std::string& dir) {
         r.quantity = t.field(i, "quantity");
         r.unit = t.field(i, "unit");
         r.note = t.field(i, "note");
-        r.diameter_mm = t.number_or(i, "diameter_mm", nan);
-        r.slope_deg = t.number_or(i, "slope_deg", nan);
-        r.value = t.number(i, "value");
+        r.diameter_mm = finite(t, i, "diameter_mm", false);
+        r.slope_deg = finite(t, i, "slope_deg", false);
+        r.value = finite(t, i, "value", true);
         r.file = path;
         r.line = t.line_of_row[i];
-        if (r.quantity.empty())
-            throw UserError(path + ":" + std::to_string(r.line) + ": empty quantity");
+        if (r.quantity.empty()) throw UserError(at_line(path, r.line) + "empty quantity");
+        for (const Row& o : out)
+            if (o.source == r.source && o.family == r.family && o.psd == r.psd && o.row == r.row &&
+                o.quantity == r.quantity &&
+                (o.diameter_mm == r.diameter_mm ||
+                 (std::isnan(o.diameter_mm) && std::isnan(r.diameter_mm))) &&
+                (o.slope_deg == r.slope_deg ||
+                 (std::isnan(o.slope_deg) && std::isnan(r.slope_deg))))
+                throw UserError(at_line(path, r.line) + "the same cell (" + r.source + " " +
+                                r.quantity + ") as line " + std::to_string(o.line) +
+                                ": one row per published cell");
+        out.push_back(std::move(r));
+    }
+    return out;
+}
+
+std::vector<ToleranceRow> load_tolerances(const std::string& dir) {
+    const std::string path = (std::filesystem::path(dir) / "tolerances.csv").string();
+    const csv::Table t = read_table(path, "tolerances file");
+    std::vector<ToleranceRow> out;
+    for (size_t i = 0; i < t.size(); ++i) {
+        ToleranceRow r;
+        r.source = t.field(i, "source");
+        r.quantity = t.field(i, "quantity");
+        r.reason = t.field(i, "reason");
+        r.line = t.line_of_row[i];
+        r.relative = finite(t, i, "relative", false);
+        r.absolute = finite(t, i, "absolute", false);
+        for (const auto& [column, v] :
+             {std::pair{"relative", r.relative}, {"absolute", r.absolute}})
+            if (v < 0)
+                throw UserError(at_line(path, r.line) + "column '" + column +
+                                "': " + t.field(i, column) + " is negative (a tolerance is >= 0)");
         out.push_back(std::move(r));
     }
     return out;

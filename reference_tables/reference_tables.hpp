@@ -26,13 +26,34 @@ struct Row {
 const std::vector<std::string>& table_files();
 
 // The reference_tables/ folder: `override` if non-empty, else $BAFFLEBENCH_REFERENCE_DIR, else
-// the source tree's folder recorded at build time. Throws bb::UserError if it does not exist.
+// the source tree's folder recorded at build time. Throws bb::UserError if it does not exist or
+// does not pass check_folder: every command that reads the tables (fit, report, reference,
+// metrics) refuses the same broken folder with the same message.
 std::string reference_dir(const std::string& override_dir = "");
 
-// Reads one table file (name relative to `dir`); throws bb::UserError on a malformed row.
+// The one check of a reference folder: each of Tables 1–8 is there and loads (load), and
+// tolerances.csv, when there, loads (load_tolerances). Throws bb::UserError naming file and line.
+void check_folder(const std::string& dir);
+
+// Reads one table file (name relative to `dir`). Throws bb::UserError naming the file (and line)
+// when it is missing, has no rows (a header only), has a malformed row, a key or a value that is
+// not a finite number (nan, inf, 1e400), or two rows for the same cell (source, family, diameter,
+// PSD, slope, row and quantity).
 std::vector<Row> load(const std::string& file_name, const std::string& dir);
 // All of Tables 1–8 concatenated.
 std::vector<Row> load_all(const std::string& dir);
+
+// One row of tolerances.csv (reference_tables/README.md): a relative and an absolute tolerance,
+// either empty (NaN here).
+struct ToleranceRow {
+    std::string source, quantity, reason;
+    double relative = std::numeric_limits<double>::quiet_NaN();
+    double absolute = std::numeric_limits<double>::quiet_NaN();
+    int line = 0;
+};
+// <dir>/tolerances.csv; throws bb::UserError naming file and line for a tolerance that is not a
+// finite number >= 0 (−1, nan, 1e400).
+std::vector<ToleranceRow> load_tolerances(const std::string& dir);
 
 // Keys for a lookup; unset keys match rows where that key is empty.
 struct Key {
