@@ -135,7 +135,49 @@ bool Value::get_bool(const std::string& key, bool fallback) const {
 }
 Value& Value::operator[](const std::string& key) { return object_mut()[key]; }
 
+namespace {
+
+// Arrays and objects inside each other deeper than this are refused before they are parsed: the
+// conversion to a Value (and a Value's destructor) recurse once per level, and 20,000 levels
+// overflowed the stack (rc 139). Every file of this project nests fewer than ten.
+constexpr int kMaxDepth = 256;
+
+// Throws bb::UserError at the line and column of the first bracket past kMaxDepth. Strings and
+// comments are skipped; whatever else is wrong with the text is left to the parser.
+void check_depth(const std::string& text, const std::string& source_name) {
+    int depth = 0;
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i < text.size(); ++i, ++col) {
+        const char c = text[i];
+        if (c == '\n') {
+            ++line;
+            col = 0;
+        } else if (c == '"') {
+            for (++i, ++col; i < text.size() && text[i] != '"'; ++i, ++col) {
+                if (text[i] == '\\') ++i, ++col;
+                if (i < text.size() && text[i] == '\n') ++line, col = 0;
+            }
+        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
+            while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+            for (i += 2, col += 2; i < text.size() && text.compare(i, 2, "*/") != 0; ++i, ++col)
+                if (text[i] == '\n') ++line, col = 0;
+            ++i, ++col;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxDepth)
+                throw UserError(source_name + ":" + std::to_string(line) + ":" +
+                                std::to_string(col) + ": arrays and objects nested deeper than " +
+                                std::to_string(kMaxDepth) + " levels");
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+}
+
+}  // namespace
+
 Value parse(const std::string& text, const std::string& source_name) {
+    check_depth(text, source_name);
     try {
         // Comments (// and /* */) are allowed in human-written scene and profile files.
         return from_lib(Lib::parse(text, nullptr, true, true));

@@ -59,7 +59,8 @@ struct Value {
     Value& operator[](const std::string& key);
 };
 
-// Parse text; errors throw bb::UserError with line and column.
+// Parse text; errors throw bb::UserError with line and column. Arrays and objects nested deeper
+// than 256 levels are refused before parsing (20,000 levels overflowed the stack).
 Value parse(const std::string& text, const std::string& source_name = "<json>");
 Value parse_file(const std::string& path);
 // Write; indent < 0 writes compactly. Non-finite numbers are written as null.

@@ -1,4 +1,8 @@
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <string>
 
 #include "io/csv.hpp"
 #include "io/error.hpp"
@@ -71,4 +75,45 @@ TEST(Json, CheckKeysNamesTheNearestValidKey) {
             << m;
     }
     EXPECT_NO_THROW(json::check_keys(v, {"vel", "radius", "radus"}, "x"));
+}
+
+// Issue 28, item 6: a 40 kB file nested 20,000 levels deep crashed `scene` (rc 139, the stack).
+// It is refused with the line and column of the first level too many; brackets inside strings and
+// comments are not levels, and an ordinary depth still parses. Parsed in a child process, so that
+// a crash fails this test instead of the whole program.
+TEST(Json, NestingDeeperThanTheCapIsAClearError) {
+    const auto outcome = [](const std::string& text) {
+        int fds[2];
+        if (pipe(fds) != 0) return std::string("pipe failed");
+        const pid_t pid = fork();
+        if (pid == 0) {
+            close(fds[0]);
+            std::string m = "parsed";
+            try {
+                json::parse(text, "deep.json");
+            } catch (const UserError& e) {
+                m = e.what();
+            }
+            if (write(fds[1], m.data(), m.size()) < 0) _exit(1);
+            _exit(0);
+        }
+        close(fds[1]);
+        std::string m;
+        char buf[256];
+        for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) m.append(buf, n);
+        close(fds[0]);
+        int st = 0;
+        waitpid(pid, &st, 0);
+        if (!WIFEXITED(st)) return "died of signal " + std::to_string(WTERMSIG(st));
+        return m;
+    };
+    const std::string deep = "{\"a\":\n" + std::string(20000, '[') + std::string(20000, ']') + "}";
+    const std::string m = outcome(deep);
+    EXPECT_NE(m.find("deep.json:2:256: arrays and objects nested deeper than 256 levels"),
+              std::string::npos)
+        << m;
+    EXPECT_EQ(outcome(std::string(256, '[') + std::string(256, ']')), "parsed");
+    EXPECT_EQ(
+        outcome("{\"s\": \"" + std::string(300, '[') + "\" /* " + std::string(300, '{') + " */}"),
+        "parsed");
 }
