@@ -7,22 +7,27 @@
 #include "cli/checks.hpp"
 #include "io/error.hpp"
 #include "report.hpp"
+#include "results_file.hpp"
 
 namespace bb {
 namespace {
 // After the report is written: results files under their final names that could not be used
-// (unreadable, or complete != 1) make the command fail, so that a script never takes a report
+// (unreadable, complete != 1, another format version, another case's file, a failed checksum)
+// are printed one line each and make the command fail, so that a script never takes a report
 // built around broken files for a good one. The report itself lists them too.
 void fail_on_unusable_results(const std::string& results_dir, const report::Outcome& out) {
     std::string bad;
     int n = 0;
     for (const auto& spec : report::catalog()) {
         const report::CaseData c = report::read_case(results_dir, spec.name());
-        if (c.state != "unreadable" && c.state != "incomplete") continue;
+        if (c.state == "ok" || c.state == "missing" || c.state == "partial") continue;
+        std::cout << "set aside " << results::path_for(results_dir, c.name) << ": " << c.state
+                  << ": " << c.detail << "\n";
         ++n;
         if (n <= 3)
             bad += (bad.empty() ? "" : "; ") + c.name + " (" + c.state + ": " + c.detail + ")";
     }
+    std::cout.flush();
     if (n)
         throw UserError("wrote " + out.index_html + ", but " + std::to_string(n) +
                         " results file(s) could not be used: " + bad + (n > 3 ? "; ..." : "") +

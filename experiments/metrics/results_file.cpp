@@ -175,6 +175,20 @@ std::string path_for(const std::string& dir, const std::string& case_name) {
     return (fs::path(dir) / (case_name + ".h5")).string();
 }
 
+bool set_aside(State state) {
+    return state != State::ok && state != State::missing && state != State::partial;
+}
+
+std::vector<std::string> set_aside_files(const std::string& dir) {
+    std::vector<std::string> out;
+    for (const exp::Case& c : exp::all_cases()) {
+        const std::string path = path_for(dir, c.name);
+        const Opened o = open(path, c.name);
+        if (set_aside(o.state)) out.push_back(path + ": " + state_name(o.state) + ": " + o.detail);
+    }
+    return out;
+}
+
 File::File(std::string path, const exp::Case& c, Result header, std::vector<std::string> names)
     : metrics::EvaluatingCase(header.summary),
       path_(std::move(path)),

@@ -90,4 +90,13 @@ Opened open(const std::string& path, const std::string& expected_case = "");
 // results/<case>.h5 in `dir`.
 std::string path_for(const std::string& dir, const std::string& case_name);
 
+// Whether a file in `state` is one a reader sets aside: there under its final name, and refused
+// (incomplete, unreadable, old format, wrong case, corrupt). A missing file or an unfinished run
+// (only its .part) never was a result.
+bool set_aside(State state);
+// The results files of the catalog's cases in `dir` that a reader sets aside, one line each:
+// "<path>: <state>: <what is wrong and what to do>". `report`, `reference --compare` and `sweep`
+// print them, so that a corrupt, renamed or foreign file never just reads "not run".
+std::vector<std::string> set_aside_files(const std::string& dir);
+
 }  // namespace bb::results

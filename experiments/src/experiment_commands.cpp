@@ -280,6 +280,14 @@ void add_reference(CLI::App& app) {
             const Comparison c = compare_with_reference(q);
             std::cout << c.text;
             if (!compare_json->empty()) json::write_file(*compare_json, c.json);
+            std::cout.flush();
+            // A case the reference has whose file is there but refused was asked for and not
+            // compared: a script must not take that for a clean comparison.
+            if (!c.set_aside.empty())
+                throw UserError(
+                    std::to_string(c.set_aside.size()) +
+                    " results file(s) of the reference's cases were set aside (listed "
+                    "above): rerun those cases (bafflebench sweep) or remove the files");
             return;
         }
         if (*seed > 0 || !compare_json->empty())

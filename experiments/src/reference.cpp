@@ -321,6 +321,10 @@ Comparison compare_with_reference(const CompareRequest& r) {
         const auto it = mine_row.find(name);
         if (it == mine_row.end() || mine.field(it->second, "state") != "current") {
             ++c.cases_missing;
+            const std::string path = results::path_for(r.results_dir, name);
+            const results::Opened o = results::open(path, name);
+            if (results::set_aside(o.state))
+                c.set_aside.push_back(path + ": " + results::state_name(o.state) + ": " + o.detail);
             continue;
         }
         ++c.cases;
@@ -405,6 +409,7 @@ Comparison compare_with_reference(const CompareRequest& r) {
                   "there\n",
                   c.cases, c.cases_missing);
     t += b;
+    for (const auto& s : c.set_aside) t += "  set aside " + s + "\n";
     std::snprintf(b, sizeof b,
                   "  metrics: %d the same number, %d within the realisation band, %d outside, %d "
                   "not judged (no band measured for the metric, or a zero reference)\n",

@@ -64,6 +64,8 @@ Bands realisation_bands(const std::string& tradeoff_dir);
 struct Comparison {
     int cases = 0;          // current in both
     int cases_missing = 0;  // current in the reference, not in the results
+    // Of those, the results files there that were refused: "<path>: <state>: <why>" each.
+    std::vector<std::string> set_aside;
     int same = 0, within = 0, outside = 0, not_judged = 0;
     std::string text;  // the printed report: summary, per-case lines, the metrics outside
     // The same, machine-readable: {results, reference, fidelity, seed, counts: {cases,

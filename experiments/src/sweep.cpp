@@ -66,6 +66,12 @@ SweepPlan plan_sweep(const SweepOptions& o) {
             e.status = RunLock::held_elsewhere(res) ? kElsewhere : kToRun;
             // The estimate stays the whole run's: an upper bound for one that resumes.
             e.resume = resume_note(ro.out_dir, c, f);
+            const results::Opened o = results::open(res, c.name);
+            if (o.ok())
+                e.rerun = "rerun: its result was made with other parameters";
+            else if (results::set_aside(o.state))
+                e.rerun = "rerun: its result " + res + " is set aside (" +
+                          results::state_name(o.state) + ": " + o.detail + ")";
         }
         p.entries.push_back(e);
     }
@@ -122,6 +128,7 @@ std::string plan_text(const SweepPlan& p, const Fidelity& f) {
                       s.particle_steps + s.packing_particle_steps, human_time(s.wall_s).c_str(),
                       s.run_time_source.c_str(), e.resume.empty() ? "" : "; ", e.resume.c_str());
         rows += b;
+        if (!e.rerun.empty()) rows += "      " + e.rerun + "\n";
     }
     std::string out = "sweep: " + std::to_string(p.cases.size()) + " cases, " +
                       std::to_string(n_run) + " to run (" + std::to_string(n_cur) + " current" +

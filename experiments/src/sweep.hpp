@@ -31,6 +31,9 @@ struct PlannedCase {
     std::string status;  // "to run", "current (skipped)", "running elsewhere", "done", "FAILED ..."
     double wall = 0;     // actual, s (0 when not run here)
     std::string resume;  // "resumes at t = ... s" when a checkpoint of the run is there
+    // Why a case with a results file runs again: "rerun: made with other parameters", or the
+    // reader's reason for setting the file aside (corrupt, wrong case, ...); "" for no file.
+    std::string rerun;
 };
 
 struct SweepPlan {

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "fixture.hpp"
@@ -59,3 +60,49 @@ TEST(ReportExit, ResultsNamingAFileSaysSo) {
 }
 
 }  // namespace
+
+// Issue 28, item 7: a corrupt file (a summary value edited after the run) and a renamed one (a
+// baffle result under its free twin's name) only read "not run" in the report, and the command
+// exited 0. Each is now printed on its own line with its reason, and the command fails.
+TEST(ReportExit, CorruptAndRenamedResultsAreNamedOneLineEachAndFailTheCommand) {
+    const auto root = bbtest::fresh_dir("exit_set_aside");
+    const auto ref = bbtest::make_reference(root);
+    const auto res = root / "results";
+    bbtest::write_case(res, "mono-d10-a35-free", {{"u_f_max", 3.78}}, 1);
+    bbtest::write_case(res, "mono-d8-a30-free", {{"u_f_max", 3.123456789}}, 1);
+    {  // edit that summary value in place, as a hand edit would
+        const auto p = res / "mono-d8-a30-free.h5";
+        std::ifstream in(p, std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        in.close();
+        const double was = 3.123456789, edited = 3.2;
+        const size_t at = bytes.find(std::string(reinterpret_cast<const char*>(&was), sizeof was));
+        ASSERT_NE(at, std::string::npos);
+        bytes.replace(at, sizeof edited, reinterpret_cast<const char*>(&edited), sizeof edited);
+        std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+    }
+    bbtest::write_case(res, "mono-d10-a35-baffle", {{"F_R1_peak", 100.0}}, 1);
+    std::filesystem::rename(res / "mono-d10-a35-baffle.h5", res / "mono-d7-a25-baffle.h5");
+    CLI::App app;
+    bb::register_report_commands(app);
+    testing::internal::CaptureStdout();
+    std::string err;
+    try {
+        app.parse("report --no-plots --results " + res.string() + " --out " +
+                      (root / "out").string() + " --reference-dir " + ref.string(),
+                  false);
+    } catch (const std::exception& e) {
+        err = e.what();
+    }
+    const std::string out = testing::internal::GetCapturedStdout();
+    EXPECT_NE(err.find("2 results file(s) could not be used"), std::string::npos) << err;
+    EXPECT_NE(out.find("set aside " + (res / "mono-d8-a30-free.h5").string() +
+                       ": corrupt: its data do not match its checksum"),
+              std::string::npos)
+        << out;
+    EXPECT_NE(out.find("set aside " + (res / "mono-d7-a25-baffle.h5").string() +
+                       ": wrong case: the file holds case 'mono-d10-a35-baffle'"),
+              std::string::npos)
+        << out;
+    std::filesystem::remove_all(root);
+}
