@@ -16,11 +16,22 @@ namespace fs = std::filesystem;
 namespace {
 
 // Root attributes with a fixed meaning; Result::numbers and ::strings may not use these names.
-const std::set<std::string> kReserved = {"format_version", "complete",      "case",
-                                         "family",         "diameter_mm",   "psd",
-                                         "slope_deg",      "variant",       "fidelity",
-                                         "fidelity_json",  "parameter_key", "parameter_hash",
-                                         "choices",        "checksum",      "checksum_covers"};
+const std::set<std::string> kReserved = {"format_version",
+                                         "complete",
+                                         "case",
+                                         "family",
+                                         "diameter_mm",
+                                         "psd",
+                                         "slope_deg",
+                                         "variant",
+                                         "fidelity",
+                                         "fidelity_json",
+                                         "parameter_key",
+                                         "parameter_hash",
+                                         "choices",
+                                         "checksum",
+                                         "checksum_covers",
+                                         "checksum_attributes"};
 
 constexpr const char* kCovers =
     "case, parameter_key, every /timeseries dataset (names and values), every /summary value";
@@ -48,6 +59,29 @@ class Checksum {
   private:
     exp::Fnv64 h_;
 };
+
+// The second checksum, over every root attribute but the checksums and `complete` (names sorted,
+// each with its number's bytes or its text): fidelity, git_revision, dt, wall_time, ... are
+// printed and used, and an edit of one went unnoticed. Computed from the file, by the writer on
+// its part file as by the reader. Files written before it have none and are read as before.
+std::string attributes_checksum(const h5::File& f) {
+    std::vector<std::string> names = f.attr_names();
+    std::sort(names.begin(), names.end());
+    exp::Fnv64 h;
+    for (const auto& a : names) {
+        if (a == "checksum" || a == "checksum_covers" || a == "checksum_attributes" ||
+            a == "complete")
+            continue;
+        h.add("attr " + a + "\n");
+        try {
+            const double v = f.attr_double(a);
+            h.add(&v, sizeof v);
+        } catch (const std::exception&) {
+            h.add(f.attr_string(a) + "\n");
+        }
+    }
+    return h.hex();
+}
 
 std::string join(const std::vector<std::string>& v) {
     std::string out;
@@ -145,6 +179,7 @@ void write(const std::string& path, const Result& r) {
     write_snapshots(f, r);
     f.attr("checksum", sum.hex());
     f.attr("checksum_covers", kCovers);
+    f.attr("checksum_attributes", attributes_checksum(f));
     f.attr("complete", 1LL);
     out.commit();
 }
@@ -276,6 +311,11 @@ Opened open_checked(const std::string& path, const std::string& expected) {
     if (stored != sum.hex())
         return refuse(State::corrupt,
                       "its data do not match its checksum (edited or damaged): re-run the case");
+    if (f.has_attr("checksum_attributes") &&
+        f.attr_string("checksum_attributes") != attributes_checksum(f))
+        return refuse(State::corrupt,
+                      "its attributes (fidelity, git_revision, ...) do not match their checksum "
+                      "(edited or damaged): re-run the case");
     auto file = std::make_shared<const File>(path, *c, std::move(r), std::move(names));
     return {State::ok, "", std::move(file)};
 }

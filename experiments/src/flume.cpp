@@ -207,6 +207,13 @@ std::string packing_checksum(const std::vector<double>& x, const std::vector<dou
     return hash_hex(bytes(x) + bytes(radius) + bytes(species) + key);
 }
 
+// The block's height and settling time, which the checksum above does not cover (they were added
+// later), hashed with it: an edited height moved the release and went unnoticed.
+std::string meta_checksum(double height, double settle_time, const std::string& checksum) {
+    const auto bytes = [](double v) { return std::string(reinterpret_cast<const char*>(&v), 8); };
+    return hash_hex(bytes(height) + bytes(settle_time) + checksum);
+}
+
 std::string pct(double ratio) { return std::to_string(std::lround(100 * ratio)) + " %"; }
 
 // The deepest reach of a sphere into the block's walls, as a share of its radius, or "".
@@ -279,7 +286,9 @@ void write_packing_cache(const std::string& path, const Packing& p) {
     file.attr("key", p.key);
     file.attr("height", p.height);
     file.attr("settle_time", p.settle_time);
-    file.attr("checksum", packing_checksum(x, p.radius, sp, p.key));
+    const std::string sum = packing_checksum(x, p.radius, sp, p.key);
+    file.attr("checksum", sum);
+    file.attr("checksum_meta", meta_checksum(p.height, p.settle_time, sum));
     file.attr("complete", 1.0);
     out.commit();
 }
@@ -323,6 +332,16 @@ bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& 
         }
         p.height = file.attr_double("height");
         p.settle_time = file.attr_double("settle_time");
+        // A file of before the height's checksum is checked and given one, as one without any.
+        if (!no_checksum && !file.has_attr("checksum_meta")) no_checksum = true;
+        if (!no_checksum &&
+            file.attr_string("checksum_meta") !=
+                meta_checksum(p.height, p.settle_time, file.attr_string("checksum"))) {
+            why =
+                "is corrupt: its height or settling time changed after it was written (checksum "
+                "mismatch)";
+            return false;
+        }
     } catch (const UserError& e) {
         why = std::string("cannot be read (") + e.what() + ")";
         return false;

@@ -8,6 +8,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "catalog.hpp"
@@ -174,4 +176,27 @@ TEST_F(CacheTest, ASecondPreparerWaitsForTheFirstAndLoadsItsFile) {
     int st = 0;
     ASSERT_EQ(waitpid(first, &st, 0), first);
     EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+}
+
+// Issue 28, item 8: the block's height and settling time were outside the cache's checksum; an
+// edited height was loaded and used (it places the release).
+TEST_F(CacheTest, AnEditedHeightFailsTheChecksum) {
+    Packing p = lattice(c, f);
+    p.height = 0.0612345678901;  // a value whose bytes appear once in the file
+    write_packing_cache(path, p);
+    ASSERT_TRUE(read_packing_cache(path, c, f, loaded, why, no_checksum)) << why;
+    ASSERT_FALSE(no_checksum);
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const double was = p.height, edited = 0.07;
+    const size_t at = bytes.find(std::string(reinterpret_cast<const char*>(&was), sizeof was));
+    ASSERT_NE(at, std::string::npos);
+    bytes.replace(at, sizeof edited, reinterpret_cast<const char*>(&edited), sizeof edited);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    EXPECT_FALSE(read_packing_cache(path, c, f, loaded, why, no_checksum))
+        << "loaded, height " << loaded.height;
+    EXPECT_NE(why.find("checksum"), std::string::npos) << why;
 }

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "catalog.hpp"
 #include "fidelity.hpp"
@@ -173,4 +175,35 @@ TEST(ResultsFile, AResultIsStaleWhenWhatItDependsOnChanges) {
     fs::copy_file(path, exp::result_path(d.string(), twin.name));
     EXPECT_FALSE(exp::result_is_current(exp::result_path(d.string(), twin.name), twin,
                                         exp::load_fidelity("quick")));
+}
+
+// Issue 28, item 8: the root attributes `fidelity` and `git_revision` (printed and used by the
+// report and the reference) were outside the checksum; an edit of either went unnoticed.
+TEST(ResultsFile, AnEditedFidelityOrRevisionAttributeIsCorrupt) {
+    const fs::path d = fresh("edited_attributes");
+    for (const std::string& was :
+         {std::string("fidelity-unique-28"), std::string("rev-unique-28")}) {
+        SCOPED_TRACE(was);
+        results::Result w = baffle_result();
+        w.fidelity = "fidelity-unique-28";
+        w.strings["git_revision"] = "rev-unique-28";
+        const std::string path = (d / "mono-d10-a35-baffle.h5").string();
+        results::write(path, w);
+        ASSERT_TRUE(results::open(path).ok()) << results::open(path).detail;
+        // A hand edit of the attribute's text, same length (an HDF5 string attribute in place).
+        std::string bytes;
+        {
+            std::ifstream in(path, std::ios::binary);
+            bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        }
+        const size_t at = bytes.find(was);
+        ASSERT_NE(at, std::string::npos);
+        ASSERT_EQ(bytes.find(was, at + 1), std::string::npos);  // the attribute only
+        bytes[at + was.size() - 1] = '9';
+        std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+        const results::Opened o = results::open(path);
+        EXPECT_EQ(o.state, results::State::corrupt) << o.detail;
+        EXPECT_NE(o.detail.find("attributes"), std::string::npos) << o.detail;
+    }
+    fs::remove_all(d);
 }
