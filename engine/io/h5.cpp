@@ -128,6 +128,16 @@ void Group::write_int(const std::string& name, const std::vector<long long>& dat
     write_dataset(id(), name, H5T_NATIVE_LLONG, data.data(), 1, dims);
 }
 
+void Group::write_text(const std::string& name, const std::string& text) const {
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.id(), std::max<size_t>(text.size(), 1));
+    H5Tset_strpad(type.id(), H5T_STR_NULLPAD);
+    H5Tset_cset(type.id(), H5T_CSET_UTF8);
+    const std::string padded = text.empty() ? std::string(1, '\0') : text;
+    hsize_t dims[1] = {1};
+    write_dataset(id(), name, type.id(), padded.data(), 1, dims);
+}
+
 static std::vector<hsize_t> dataset_dims(hid_t dset) {
     Handle space(H5Dget_space(dset), H5Sclose);
     int rank = H5Sget_simple_extent_ndims(space.id());

@@ -51,6 +51,8 @@ class Group {
     void write2d(const std::string& name, const std::vector<double>& data, size_t rows,
                  size_t cols) const;
     void write_int(const std::string& name, const std::vector<long long>& data) const;
+    // A text of any length (an attribute holds at most 64 kB) as a one-element string dataset.
+    void write_text(const std::string& name, const std::string& text) const;
     std::vector<double> read(const std::string& name) const;
     std::vector<double> read2d(const std::string& name, size_t& rows, size_t& cols) const;
     std::vector<long long> read_int(const std::string& name) const;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -321,8 +322,12 @@ SceneRun run_scene(const json::Value& scene, const std::string& output, int thre
         if (rec_particles) {
             const Particles& P = sim.particles();
             for (size_t i = 0; i < P.size(); ++i) {
+                // One row per sample: NaN rows for the samples before a particle was there.
                 auto put = [&](std::map<int64_t, std::vector<double>>& m, const Vec3& v) {
-                    m[P.id[i]].insert(m[P.id[i]].end(), {v.x, v.y, v.z});
+                    std::vector<double>& s = m[P.id[i]];
+                    if (s.size() < 3 * (t.size() - 1))
+                        s.resize(3 * (t.size() - 1), std::numeric_limits<double>::quiet_NaN());
+                    s.insert(s.end(), {v.x, v.y, v.z});
                 };
                 put(pf, P.force[i]);
                 put(px, P.pos[i]);
@@ -356,7 +361,9 @@ SceneRun run_scene(const json::Value& scene, const std::string& output, int thre
     f.attr("steps", steps);
     f.attr("time", sim.time());
     f.attr("max_overlap_ratio", sim.stats().max_overlap_ratio);
-    f.attr("scene", json::dump(scene, -1));
+    // The scene's JSON as a string dataset: an attribute holds at most 64 kB, and a scene listing
+    // about 1,000 particles failed here, after the whole run.
+    f.write_text("scene", json::dump(scene, -1));
     const Particles& P = sim.particles();
     std::vector<long long> ids(P.size());
     std::vector<double> x, v, w, r;
@@ -386,6 +393,9 @@ SceneRun run_scene(const json::Value& scene, const std::string& output, int thre
     if (rec_particles) {
         h5::Group pg = ts.create_group("particles");
         for (auto& [id, data] : pf) {
+            // A particle that left (outlet_x) has NaN rows for the samples after it left.
+            for (auto* s : {&data, &px[id], &pv[id], &pw[id]})
+                s->resize(3 * t.size(), std::numeric_limits<double>::quiet_NaN());
             h5::Group g = pg.create_group(std::to_string(id));
             g.write2d("force", data, t.size(), 3);
             g.write2d("position", px[id], t.size(), 3);
