@@ -1,5 +1,11 @@
 // `bafflebench report`: the comparison report a referee opens (reads files only).
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -33,6 +39,29 @@ void fail_on_unusable_results(const std::string& results_dir, const report::Outc
                         " results file(s) could not be used: " + bad + (n > 3 ? "; ..." : "") +
                         ": rerun those cases (bafflebench sweep) or remove the files");
 }
+// The output folder's lock, held while a report is written into it: two reports into one --out
+// mixed one study's text with the other's figures. A second report is refused at once.
+class OutLock {
+  public:
+    explicit OutLock(const std::string& out_dir) {
+        std::filesystem::create_directories(out_dir);
+        const std::string path = (std::filesystem::path(out_dir) / ".report.lock").string();
+        fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd_ < 0)
+            throw UserError("cannot create the lock file " + path + ": " + std::strerror(errno));
+        if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+            ::close(fd_);
+            throw UserError("another report is being written into " + out_dir + " (lock " + path +
+                            " is held): wait for it, or give this one another --out");
+        }
+    }
+    ~OutLock() { ::close(fd_); }
+    OutLock(const OutLock&) = delete;
+    OutLock& operator=(const OutLock&) = delete;
+
+  private:
+    int fd_ = -1;
+};
 }  // namespace
 
 void register_report_commands(CLI::App& app) {
@@ -56,6 +85,7 @@ void register_report_commands(CLI::App& app) {
                     "experiments/tradeoff)");
     cmd->add_flag("!--no-plots", opt->plots, "skip the matplotlib plots");
     cmd->callback([opt] {
+        const OutLock lock(opt->out_dir);
         const report::Outcome out = report::run(*opt);
         for (const auto& l : out.summary_lines) std::cout << l << "\n";
         std::cout << "wrote " << out.index_html << ", " << out.report_md << ", " << out.diff_json

@@ -1,8 +1,13 @@
 // `bafflebench report` fails (after writing the report) when results files under their final
 // names cannot be used, and names a --results that is a file as such (issue 15, item 10).
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -104,5 +109,40 @@ TEST(ReportExit, CorruptAndRenamedResultsAreNamedOneLineEachAndFailTheCommand) {
                        ": wrong case: the file holds case 'mono-d10-a35-baffle'"),
               std::string::npos)
         << out;
+    std::filesystem::remove_all(root);
+}
+
+// Issue 28, item 10: two `report`s into one --out mixed one study's text with the other's
+// figures. The folder is locked while a report is written; a second one is refused, naming it.
+TEST(ReportExit, ASecondReportIntoTheSameFolderIsRefused) {
+    const auto root = bbtest::fresh_dir("exit_locked");
+    const auto ref = bbtest::make_reference(root);
+    const auto res = root / "results";
+    bbtest::write_case(res, "mono-d10-a35-free", {{"u_f_max", 3.78}}, 1);
+    const auto out = root / "out";
+    const std::string line = "report --no-plots --results " + res.string() + " --out " +
+                             out.string() + " --reference-dir " + ref.string();
+    ASSERT_EQ(report_cli(line), "");
+    // Another report holding the folder's lock (a child process, as a second command would).
+    int fds[2];
+    ASSERT_EQ(pipe(fds), 0);
+    const pid_t holder = fork();
+    if (holder == 0) {
+        const int fd = ::open((out / ".report.lock").c_str(), O_RDWR | O_CREAT, 0644);
+        if (fd < 0 || flock(fd, LOCK_EX) != 0) _exit(1);
+        if (write(fds[1], "x", 1) != 1) _exit(1);
+        sleep(30);
+        _exit(0);
+    }
+    char c = 0;
+    ASSERT_EQ(read(fds[0], &c, 1), 1);
+    const std::string m = report_cli(line);
+    kill(holder, SIGKILL);
+    waitpid(holder, nullptr, 0);
+    close(fds[0]);
+    close(fds[1]);
+    EXPECT_NE(m.find("another report is being written into " + out.string()), std::string::npos)
+        << m;
+    EXPECT_EQ(report_cli(line), "") << "free again once the other has ended";
     std::filesystem::remove_all(root);
 }
