@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/checks.hpp"
 #include "fit_file.hpp"
 #include "fits.hpp"
 #include "io/error.hpp"
@@ -142,17 +143,27 @@ void register_fitting_commands(CLI::App& app) {
         "Evaluate the jet impact model once (Eqs. 9, 18-21 of the paper): prints psi_e (Eq. 19), "
         "psi_m (Eq. 20), psi_u = psi_e/psi_m, the run-up ratio h_r/h_f (Eq. 18) and the "
         "normalised force alpha_dyn (Eq. 9) for one particle diameter and Froude number.");
-    m->add_option("--diameter-mm", margs->diameter_mm, "particle diameter delta [mm]")->required();
-    m->add_option("--froude", margs->froude, "Froude number N_Fr of the incoming flow")->required();
-    m->add_option("--slit-mm", margs->slit_mm, "slit width S_B [mm]")->capture_default_str();
+    m->add_option("--diameter-mm", margs->diameter_mm, "particle diameter delta [mm]")
+        ->required()
+        ->check(bb::cli::finite_number());
+    m->add_option("--froude", margs->froude, "Froude number N_Fr of the incoming flow")
+        ->required()
+        ->check(bb::cli::finite_number());
+    m->add_option("--slit-mm", margs->slit_mm, "slit width S_B [mm]")
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--opening-ratio", margs->opening_ratio, "opening ratio B = sum S_B / W_F")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--kappa-f", margs->kappa_f, "longitudinal stress coefficient, incoming flow")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--kappa-o", margs->kappa_o, "longitudinal stress coefficient, outflow")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--gamma-r", margs->gamma_r, "run-up correction gamma_r in Eq. 9")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--alpha0", margs->alpha0,
                   "alpha_0 in Eq. 9: a number, or 'eq21' (9.3 N_Fr^-1.9)")
         ->capture_default_str();

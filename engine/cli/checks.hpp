@@ -2,6 +2,7 @@
 // Command-line value checks with one short message (CLI11's own range checks print the whole
 // double range).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -25,6 +26,23 @@ inline CLI::Validator lower_bound_check(bool strict) {
         strict ? "> 0" : ">= 0");
 }
 inline CLI::Validator positive() { return lower_bound_check(true); }
+// Any finite number: an empty value ('' read as 0), nan, inf and 1e400 are refused.
+inline CLI::Validator finite_number() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+            double v = 0;
+            size_t used = 0;
+            try {
+                v = std::stod(s, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used == 0 || used != s.size() || !std::isfinite(v))
+                return "'" + s + "' is not a finite number";
+            return std::string();
+        },
+        "number");
+}
 inline CLI::Validator non_negative() { return lower_bound_check(false); }
 
 // A folder: a path naming a file is refused (`--out results.h5`); with must_exist, so is a

@@ -62,6 +62,13 @@ Simulation make_bench_scene(const BenchOptions& opt) {
                             std::to_string(t.size()) + " particles");
         return sim;
     }
+    // The spheres are added one by one: an absurd count (1e20) ran until bad_alloc.
+    constexpr long long kMaxParticles = 10'000'000;
+    if (opt.particles > kMaxParticles)
+        throw UserError("bench: --particles " + std::to_string(opt.particles) +
+                        " is more than this benchmark builds (at most " +
+                        std::to_string(kMaxParticles) +
+                        " spheres; the paper's largest case has about 84,000)");
     const double r = 0.5 * opt.diameter;
     const long long n = opt.particles > 0
                             ? opt.particles

@@ -300,6 +300,11 @@ SceneRun run_scene(const json::Value& scene, const std::string& output, int thre
                         "s): nothing would be simulated");
     const json::Value rec = scene.has("record") ? scene.at("record") : json::Value(json::Object{});
     const double interval = rec.get("interval", duration / 100);
+    // Past the duration (1e300) the step count between samples overflowed, and recorded every
+    // step, as a negative interval did.
+    if (!(interval > 0) || !(interval <= duration))
+        throw UserError("record.interval must be > 0 and at most the duration (" +
+                        json::dump(duration, -1) + " s), got " + json::dump(interval, -1));
     const long long every =
         std::max(1LL, static_cast<long long>(std::llround(interval / sim.dt())));
     const bool rec_walls = rec.get_bool("walls", true);

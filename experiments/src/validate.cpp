@@ -101,7 +101,7 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
            "--checkpoint-every", [&o](double minutes) { o.checkpoint_interval = 60 * minutes; },
            "save the run's whole state every MIN minutes of wall clock into results/CASE.resume, "
            "from which a killed run resumes (default 10; 0: never)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(bb::cli::non_negative());  // CLI11's own check let nan through
     cmd->add_option("--out", o.out_dir, "results folder (default: results)")
         ->check(bb::cli::folder(false));
     cmd->add_option("--cache", o.cache_dir, "settled-packing cache folder (default: cache)")
@@ -133,6 +133,12 @@ void check_run(const Case& c, const Fidelity& f, const RunOptions& o) {
         throw UserError(c.name + ": a Verlet skin of " + g(f.run_skin_diameters()) +
                         " diameters lists far more pairs than it saves rebuilds (at most " +
                         g(kMaxSkinDiameters) + "; the profiles use 0.1 to 0.4): lower --skin");
+    // A sampling interval past the horizon overflowed the step count between samples, which
+    // then sampled every step (--sample-interval 1e20).
+    if (!(f.sample_interval > 0) || f.sample_interval > f.max_time)
+        throw UserError(c.name + ": a sampling interval of " + g(f.sample_interval) +
+                        " s is longer than the horizon " + g(f.max_time) +
+                        " s (or not > 0): give a --sample-interval of at most --max-time");
     if (o.snapshot_interval > 0) {
         // 7 doubles a sphere a snapshot (position, velocity, radius), kept until the end.
         const double n_snap = std::floor(f.max_time / std::max(o.snapshot_interval, dt)) + 1;

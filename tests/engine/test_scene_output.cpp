@@ -3,11 +3,15 @@
 // scene's JSON did not fit in an HDF5 attribute), and a particle leaving through outlet_x with
 // record.particles on failed with "shape mismatch". Both now write their file.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <string>
 
+#include "bb/engine/bench.hpp"
 #include "bb/engine/scene.hpp"
 #include "io/error.hpp"
 #include "io/h5.hpp"
@@ -81,4 +85,51 @@ TEST(SceneOutput, AParticleLeavingThroughTheOutletIsRecordedUntilItLeft) {
     EXPECT_TRUE(std::isfinite(left[0])) << "recorded while it was there";
     EXPECT_TRUE(std::isnan(left[3 * (n - 1)])) << "NaN once it has left";
     std::filesystem::remove(out);
+}
+
+// Issue 28, item 11: a record.interval of 1e300 overflowed the step count and recorded every
+// step, and a negative one did the same. Both are refused, naming the key.
+TEST(SceneOutput, ARecordIntervalThatIsNotWithinTheDurationIsRefused) {
+    for (const char* interval : {"1e300", "-1", "0"}) {
+        SCOPED_TRACE(interval);
+        const std::string scene =
+            std::string(R"({"dt": 1e-6, "duration": 1e-4, "gravity": [0, 0, 0],
+          "record": {"interval": )") +
+            interval + "}, " + kMaterials +
+            R"(, "particles": [{"pos": [0, 0, 0], "radius": 0.004,
+          "material": "p"}]})";
+        std::string err;
+        try {
+            run_scene(json::parse(scene), out_path("interval"), 1, "interval.json");
+        } catch (const std::exception& e) {
+            err = e.what();
+        }
+        EXPECT_NE(err.find("record.interval"), std::string::npos) << "'" << err << "'";
+        std::filesystem::remove(out_path("interval"));
+    }
+}
+
+// Issue 28, item 11: `bench --particles 1e20` had no cap and added spheres until bad_alloc.
+// Checked in a child limited to 2 GB of address space, so the old behaviour fails fast.
+TEST(SceneOutput, ABenchOfAnAbsurdCountIsRefusedBeforeAllocation) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        const rlimit rl{rlim_t{2} << 30, rlim_t{2} << 30};
+        setrlimit(RLIMIT_AS, &rl);
+        BenchOptions o;
+        o.particles = 1000000000000000000LL;
+        int code = 0;
+        try {
+            make_bench_scene(o);
+        } catch (const UserError& e) {
+            code = std::string(e.what()).find("--particles") != std::string::npos ? 2 : 4;
+        } catch (...) {
+            code = 3;
+        }
+        _exit(code);
+    }
+    int st = 0;
+    waitpid(pid, &st, 0);
+    ASSERT_TRUE(WIFEXITED(st));
+    EXPECT_EQ(WEXITSTATUS(st), 2) << "2: refused naming --particles; 3: another exception";
 }
