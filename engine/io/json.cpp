@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -174,13 +175,83 @@ void check_depth(const std::string& text, const std::string& source_name) {
     }
 }
 
+// "<line>:<col>" of the first occurrence of `token`, for a message the library gives without a
+// position; "" when not found.
+std::string position_of(const std::string& text, const std::string& token) {
+    const size_t at = text.find(token);
+    if (at == std::string::npos) return "";
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i < at; ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            col = 1;
+        } else {
+            ++col;
+        }
+    }
+    return std::to_string(line) + ":" + std::to_string(col);
+}
+
+// The first number of `text` (outside strings) that does not fit a double, e.g. 1e400.
+std::string overflowing_number(const std::string& text) {
+    bool in_string = false;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (c == '\\')
+                ++i;
+            else if (c == '"')
+                in_string = false;
+            continue;
+        }
+        if (c == '"') {
+            in_string = true;
+        } else if (c == '-' || (c >= '0' && c <= '9')) {
+            size_t j = i + 1;
+            while (j < text.size() && std::strchr("0123456789eE+-.", text[j])) ++j;
+            const std::string token = text.substr(i, j - i);
+            if (!std::isfinite(std::strtod(token.c_str(), nullptr))) return token;
+            i = j - 1;
+        }
+    }
+    return "";
+}
+
+// A key given twice in one object: the library keeps the last silently.
+struct DuplicateKey {
+    std::string key;
+};
+
 }  // namespace
 
 Value parse(const std::string& text, const std::string& source_name) {
     check_depth(text, source_name);
+    // Keys seen in each open object, innermost last.
+    std::vector<std::vector<std::string>> keys;
+    const Lib::parser_callback_t unique_keys = [&keys](int, Lib::parse_event_t event, Lib& parsed) {
+        if (event == Lib::parse_event_t::object_start) keys.emplace_back();
+        if (event == Lib::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+        if (event == Lib::parse_event_t::key && !keys.empty()) {
+            const std::string k = parsed.get<std::string>();
+            auto& seen = keys.back();
+            if (std::find(seen.begin(), seen.end(), k) != seen.end()) throw DuplicateKey{k};
+            seen.push_back(k);
+        }
+        return true;
+    };
     try {
         // Comments (// and /* */) are allowed in human-written scene and profile files.
-        return from_lib(Lib::parse(text, nullptr, true, true));
+        return from_lib(Lib::parse(text, unique_keys, true, true));
+    } catch (const DuplicateKey& d) {
+        throw UserError(source_name + ": the key '" + d.key +
+                        "' is given twice in one object (the last would silently win)");
+    } catch (const Lib::out_of_range& e) {
+        // Only numbers are range-checked while parsing ("number overflow", 1e400).
+        const std::string token = overflowing_number(text);
+        const std::string where = token.empty() ? "" : position_of(text, token);
+        throw UserError(source_name + (where.empty() ? "" : ":" + where) + ": the number " +
+                        (token.empty() ? std::string() : "'" + token + "' ") +
+                        "is out of range (larger than a double holds)");
     } catch (const Lib::parse_error& e) {
         // Name the line and column of the offending byte, then the library's reason.
         size_t line = 1, col = 1;

@@ -30,9 +30,50 @@ size_t edit_distance(const std::string& a, const std::string& b) {
     return prev[b.size()];
 }
 
+// The entries of parent[key] (named `where` + key in messages), each checked: no duplicate, numbers
+// finite and within (lo, hi), texts among `allowed` when it is given.
+const json::Array& checked_list(const json::Value& parent, const std::string& key,
+                                const std::string& where, double lo, double hi,
+                                const std::vector<std::string>& allowed = {}) {
+    const json::Array& list = parent.at(key).array(where + key);
+    if (list.empty()) throw UserError(where + key + " is empty");
+    for (size_t i = 0; i < list.size(); ++i) {
+        const std::string at = where + key + "[" + std::to_string(i) + "]";
+        if (list[i].is_number()) {
+            const double v = list[i].number(at);
+            if (!(std::isfinite(v) && v > lo && v < hi))
+                throw UserError(at + ": " + num(v) + " is not within (" + num(lo) + ", " + num(hi) +
+                                ")");
+        } else {
+            const std::string& s = list[i].string(at);
+            if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end())
+                throw UserError(at + ": '" + s + "' is not one of the known values");
+        }
+        for (size_t j = 0; j < i; ++j)
+            if (json::dump(list[j], -1) == json::dump(list[i], -1))
+                throw UserError(at + " repeats entry " + std::to_string(j) + " (" +
+                                json::dump(list[i], -1) + "): it would make the same case twice");
+    }
+    return list;
+}
+
 std::vector<Case> build() {
-    const json::Value cat =
-        json::parse_file((std::filesystem::path(experiments_dir()) / "catalog.json").string());
+    return load_catalog((std::filesystem::path(experiments_dir()) / "catalog.json").string());
+}
+}  // namespace
+
+std::vector<Case> load_catalog(const std::string& path) {
+    const json::Value cat = json::parse_file(path);
+    json::check_keys(cat, {"mono", "bi", "variants", "sets"}, path);
+    json::check_keys(cat.at("mono"), {"diameters_mm", "slopes_deg"}, path + ": mono");
+    json::check_keys(cat.at("bi"), {"psds", "diameters_mm", "slopes_deg"}, path + ": bi");
+    checked_list(cat.at("mono"), "diameters_mm", path + ": mono.", 0, 1000);
+    checked_list(cat.at("mono"), "slopes_deg", path + ": mono.", 0, 90);
+    checked_list(cat.at("bi"), "psds", path + ": bi.", 0, 0,
+                 {"PSD1", "PSD2", "PSD3", "PSD4", "PSD5", "PSD6"});
+    checked_list(cat.at("bi"), "diameters_mm", path + ": bi.", 0, 1000);
+    checked_list(cat.at("bi"), "slopes_deg", path + ": bi.", 0, 90);
+    checked_list(cat, "variants", path + ": ", 0, 0, {"baffle", "free"});
     std::vector<Case> out;
     const auto& mono = cat.at("mono");
     const auto& variants = cat.at("variants").array("variants");
@@ -74,7 +115,6 @@ std::vector<Case> build() {
             }
     return out;
 }
-}  // namespace
 
 std::string experiments_dir() {
     if (const char* env = std::getenv("BAFFLEBENCH_EXPERIMENTS_DIR")) return env;

@@ -34,6 +34,11 @@ struct Case {
 std::string experiments_dir();
 
 const std::vector<Case>& all_cases();
+// The cases of a catalog file (all_cases reads <experiments_dir>/catalog.json once). Throws
+// bb::UserError naming the entry for an unknown or repeated key, a repeated, non-finite or
+// out-of-range diameter or slope (a slope of -45 made "mono-d7-a-45-baffle"), an unknown PSD or
+// variant.
+std::vector<Case> load_catalog(const std::string& path);
 // Throws bb::UserError naming the nearest valid names for an unknown case.
 const Case& find_case(const std::string& name);
 // A named set from catalog.json ("quick", "smoke"), "full" (all 96), or explicit names.

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <tuple>
 
 #include "catalog.hpp"
 #include "io/error.hpp"
+#include "io/json.hpp"
 #include "paper.hpp"
 
 namespace bb::exp {
@@ -71,6 +73,29 @@ Fidelity load_fidelity(const std::string& name) {
     f.mass_scale = p.get("mass_scale", 1.0);
     f.seed = static_cast<int>(p.get("seed", 1.0));
     f.measured_error = p.get("measured_error", std::string());
+    // Each value within its range (mass_scale -0.25 ended in an internal error), and the horizon
+    // given: a missing max_time silently meant 6 s.
+    const std::string where = "fidelity.json: profile '" + name + "': ";
+    if (!p.has("max_time"))
+        throw UserError(where + "max_time (the simulated horizon, s) is missing");
+    for (const auto& [key, v, lo, hi] :
+         {std::tuple<const char*, double, double, double>{"young_scale", f.young_scale, 0, 1},
+          {"dt", f.dt, 0, 1},
+          {"sample_interval", f.sample_interval, 0, 1e3},
+          {"skin_diameters", f.skin_diameters, 0, 1e3},
+          {"max_time", f.max_time, 0, 1e6},
+          {"settle_max_time", f.settle_max_time, 0, 1e6},
+          {"mass_scale", f.mass_scale, 0, 1}})
+        if (!(std::isfinite(v) && v > lo && v <= hi))
+            throw UserError(where + key + " must be > " + json::dump(lo, -1) + " and at most " +
+                            json::dump(hi, -1) + ", got " + json::dump(p.at(key), -1));
+    if (!(std::isfinite(f.young_floor) && f.young_floor >= 0))
+        throw UserError(where + "young_floor must be >= 0");
+    for (const char* key : {"periods", "seed"})
+        if (p.has(key) && p.at(key).number(key) != std::floor(p.at(key).number(key)))
+            throw UserError(where + key + " must be a whole number, got " +
+                            json::dump(p.at(key), -1));
+    if (f.seed < 1) throw UserError(where + "seed must be >= 1");
     if (f.periods < 1 || f.periods > 3) throw UserError("fidelity periods must be 1, 2 or 3");
     return f;
 }
