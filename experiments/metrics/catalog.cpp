@@ -173,16 +173,21 @@ const Case& find_case(const std::string& name) {
 
 std::vector<Case> case_set(const std::vector<std::string>& names) {
     std::vector<Case> out;
+    // Each case once, where first named: a case named twice ran twice, or raced itself.
+    const auto add = [&out](const Case& c) {
+        for (const Case& o : out)
+            if (o.name == c.name) return;
+        out.push_back(c);
+    };
     const json::Value cat =
         json::parse_file((std::filesystem::path(experiments_dir()) / "catalog.json").string());
     for (const auto& n : names) {
         if (n == "full") {
-            out.insert(out.end(), all_cases().begin(), all_cases().end());
+            for (const Case& c : all_cases()) add(c);
         } else if (cat.at("sets").has(n)) {
-            for (const auto& c : cat.at("sets").at(n).array(n))
-                out.push_back(find_case(c.string()));
+            for (const auto& c : cat.at("sets").at(n).array(n)) add(find_case(c.string()));
         } else {
-            out.push_back(find_case(n));
+            add(find_case(n));
         }
     }
     return out;

@@ -41,7 +41,8 @@ const std::vector<Case>& all_cases();
 std::vector<Case> load_catalog(const std::string& path);
 // Throws bb::UserError naming the nearest valid names for an unknown case.
 const Case& find_case(const std::string& name);
-// A named set from catalog.json ("quick", "smoke"), "full" (all 96), or explicit names.
+// A named set from catalog.json ("quick", "smoke"), "full" (all 96), or explicit names; each case
+// once, in the order first named.
 std::vector<Case> case_set(const std::vector<std::string>& names_or_set);
 
 json::Value case_json(const Case& c);

@@ -117,3 +117,14 @@ TEST(ExperimentsJson, AProfileRefusesOutOfRangeValuesAndAMissingHorizon) {
         EXPECT_TRUE(has(m, says)) << m;
     }
 }
+
+// Issue 28, item 13: a case named twice in `sweep --set` ran twice with --jobs 1 and raced itself
+// (a misleading rc 2) with --jobs 2. A set holds each case once, in the order first named.
+TEST(ExperimentsJson, ACaseNamedTwiceInASetIsRunOnce) {
+    const auto twice = exp::case_set({"mono-d10-a35-free", "mono-d10-a35-free"});
+    ASSERT_EQ(twice.size(), 1u);
+    const auto overlap = exp::case_set({"mono-d10-a35-free", "quick", "smoke"});
+    ASSERT_EQ(overlap.size(), 4u);  // quick holds both smoke cases and mono-d10-a35-free
+    EXPECT_EQ(overlap[0].name, "mono-d10-a35-free");
+    EXPECT_EQ(exp::case_set({"full", "quick"}).size(), exp::all_cases().size());
+}
