@@ -2,6 +2,7 @@
 // empirical coefficients).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -102,7 +103,20 @@ struct FitArgs {
     std::string results_dir = "results";
 };
 
+// `fit --json <a result>.h5` overwrote the result with JSON: a --json naming an HDF5 file (its
+// signature) is refused.
+void check_json_target(const std::string& path) {
+    if (path.empty()) return;
+    std::ifstream f(path, std::ios::binary);
+    char sig[8] = {};
+    if (f.read(sig, sizeof sig) && std::string(sig, 8) == std::string("\x89HDF\r\n\x1a\n", 8))
+        throw UserError("--json " + path +
+                        " is an HDF5 file (a results file?): give the fit's own file, e.g. "
+                        "fit.json");
+}
+
 void run_fit(const FitArgs& a) {
+    check_json_target(a.json_file);
     if (a.source == "results") {
         // Our DEM results: phi_f is measured per case, so --phi-f does not apply.
         fit::ResultsFitOptions opt;

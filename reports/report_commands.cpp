@@ -74,7 +74,9 @@ void register_report_commands(CLI::App& app) {
     cmd->add_option("--results", opt->results_dir, "folder of <case>.h5 results")
         ->capture_default_str()
         ->check(bb::cli::folder(true));
-    cmd->add_option("--out", opt->out_dir, "output folder")->capture_default_str();
+    cmd->add_option("--out", opt->out_dir, "output folder")
+        ->capture_default_str()
+        ->check(bb::cli::folder(false));
     cmd->add_option("--reference-dir", opt->reference_dir,
                     "reference_tables/ folder (default: $BAFFLEBENCH_REFERENCE_DIR or the "
                     "source tree's)");

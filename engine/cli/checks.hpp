@@ -50,6 +50,7 @@ inline CLI::Validator non_negative() { return lower_bound_check(false); }
 inline CLI::Validator folder(bool must_exist) {
     return CLI::Validator(
         [must_exist](std::string& s) -> std::string {
+            if (s.empty()) return "an empty folder name";  // was an internal error
             std::error_code ec;
             const bool exists = std::filesystem::exists(s, ec);
             if (exists && !std::filesystem::is_directory(s, ec))

@@ -426,6 +426,10 @@ SceneRun run_scene_file(const std::string& path, const std::string& output_overr
     std::string out = output_override;
     if (out.empty()) out = scene.get("output", std::string());
     if (out.empty()) out = std::filesystem::path(path).replace_extension(".h5").string();
+    // `scene f.json --out f.json` replaced the scene with its HDF5 output.
+    std::error_code ec;
+    if (std::filesystem::equivalent(path, out, ec))
+        throw UserError("the output " + out + " is the scene file itself: give another --out");
     return run_scene(scene, out, threads, path);
 }
 

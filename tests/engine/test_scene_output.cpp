@@ -133,3 +133,23 @@ TEST(SceneOutput, ABenchOfAnAbsurdCountIsRefusedBeforeAllocation) {
     ASSERT_TRUE(WIFEXITED(st));
     EXPECT_EQ(WEXITSTATUS(st), 2) << "2: refused naming --particles; 3: another exception";
 }
+
+// Issue 28, item 14: `scene f.json --out f.json` replaced the scene with its HDF5 output. An
+// output naming the scene file itself is refused and the scene kept.
+TEST(SceneOutput, AnOutputNamingTheSceneItselfIsRefused) {
+    const auto scene = std::filesystem::temp_directory_path() /
+                       ("bb_scene_self_" + std::to_string(getpid()) + ".json");
+    std::filesystem::copy_file(
+        std::string(BB_SOURCE_DIR) + "/engine/scenes/two_spheres_impact.json", scene,
+        std::filesystem::copy_options::overwrite_existing);
+    const auto size = std::filesystem::file_size(scene);
+    std::string err;
+    try {
+        run_scene_file(scene.string(), scene.string(), 1);
+    } catch (const std::exception& e) {
+        err = e.what();
+    }
+    EXPECT_NE(err.find("the scene file itself"), std::string::npos) << "'" << err << "'";
+    EXPECT_EQ(std::filesystem::file_size(scene), size);
+    std::filesystem::remove(scene);
+}

@@ -42,3 +42,22 @@ TEST(OverflowValues, ASamplingIntervalPastTheHorizonOrANanCheckpointIntervalIsRe
     EXPECT_FALSE(std::filesystem::exists(dir / "r" / "mono-d10-a35-free.h5")) << "nothing ran";
     std::filesystem::remove_all(dir);
 }
+
+// Issue 28, item 14: `--out ''` was an internal error (a filesystem exception, exit 3).
+TEST(OverflowValues, AnEmptyOutFolderIsAUserError) {
+    CLI::App app;
+    app.require_subcommand(1);
+    bb::register_experiment_commands(app);
+    testing::internal::CaptureStdout();
+    std::string err;
+    try {
+        app.parse(std::vector<std::string>{"", "--out", "mono-d10-a35-free", "run"});
+    } catch (const CLI::ParseError& e) {
+        err = std::string("parse error: ") + e.what();
+    } catch (const std::exception& e) {
+        err = std::string("other: ") + e.what();
+    }
+    testing::internal::GetCapturedStdout();
+    EXPECT_EQ(err.rfind("parse error: ", 0), 0u) << err;
+    EXPECT_TRUE(has(err, "an empty folder name")) << err;
+}

@@ -1,9 +1,14 @@
-// `model` options that are not numbers (issue 28, item 11): an empty --kappa-f or --gamma-r was
-// read as 0 and evaluated; every number option now refuses what is not a finite number.
+// `model` and `fit` options (issue 28, items 11 and 14). `model` options that are not numbers: an
+// empty --kappa-f or --gamma-r was read as 0 and evaluated; every number option now refuses what is
+// not a finite number.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <string>
+
+#include "io/h5.hpp"
 
 namespace bb {
 void register_fitting_commands(CLI::App& app);
@@ -37,4 +42,22 @@ TEST(ModelCli, AnEmptyOrNonFiniteNumberIsRefused) {
             const std::string m = model_cli(args);
             EXPECT_NE(m.find("not a finite number"), std::string::npos) << "'" << m << "'";
         }
+}
+
+// Issue 28, item 14: `fit --json <a result>.h5` overwrote the result with JSON. A --json that
+// names an HDF5 file is refused and the file kept.
+TEST(ModelCli, FitJsonOverAResultsFileIsRefused) {
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("bb_fit_json_" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir);
+    const auto h5 = dir / "mono-d10-a35-free.h5";
+    {
+        bb::h5::File f = bb::h5::File::create(h5.string());
+        f.attr("complete", 1LL);
+    }
+    const auto size = std::filesystem::file_size(h5);
+    const std::string m = model_cli({"fit", "--source", "published", "--json", h5.string()});
+    EXPECT_NE(m.find("is an HDF5 file"), std::string::npos) << "'" << m << "'";
+    EXPECT_EQ(std::filesystem::file_size(h5), size);
+    std::filesystem::remove_all(dir);
 }
