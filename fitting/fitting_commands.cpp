@@ -2,10 +2,12 @@
 // empirical coefficients).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 
+#include "cli/checks.hpp"
 #include "fit_file.hpp"
 #include "fits.hpp"
 #include "io/error.hpp"
@@ -101,7 +103,20 @@ struct FitArgs {
     std::string results_dir = "results";
 };
 
+// `fit --json <a result>.h5` overwrote the result with JSON: a --json naming an HDF5 file (its
+// signature) is refused.
+void check_json_target(const std::string& path) {
+    if (path.empty()) return;
+    std::ifstream f(path, std::ios::binary);
+    char sig[8] = {};
+    if (f.read(sig, sizeof sig) && std::string(sig, 8) == std::string("\x89HDF\r\n\x1a\n", 8))
+        throw UserError("--json " + path +
+                        " is an HDF5 file (a results file?): give the fit's own file, e.g. "
+                        "fit.json");
+}
+
 void run_fit(const FitArgs& a) {
+    check_json_target(a.json_file);
     if (a.source == "results") {
         // Our DEM results: phi_f is measured per case, so --phi-f does not apply.
         fit::ResultsFitOptions opt;
@@ -142,17 +157,27 @@ void register_fitting_commands(CLI::App& app) {
         "Evaluate the jet impact model once (Eqs. 9, 18-21 of the paper): prints psi_e (Eq. 19), "
         "psi_m (Eq. 20), psi_u = psi_e/psi_m, the run-up ratio h_r/h_f (Eq. 18) and the "
         "normalised force alpha_dyn (Eq. 9) for one particle diameter and Froude number.");
-    m->add_option("--diameter-mm", margs->diameter_mm, "particle diameter delta [mm]")->required();
-    m->add_option("--froude", margs->froude, "Froude number N_Fr of the incoming flow")->required();
-    m->add_option("--slit-mm", margs->slit_mm, "slit width S_B [mm]")->capture_default_str();
+    m->add_option("--diameter-mm", margs->diameter_mm, "particle diameter delta [mm]")
+        ->required()
+        ->check(bb::cli::finite_number());
+    m->add_option("--froude", margs->froude, "Froude number N_Fr of the incoming flow")
+        ->required()
+        ->check(bb::cli::finite_number());
+    m->add_option("--slit-mm", margs->slit_mm, "slit width S_B [mm]")
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--opening-ratio", margs->opening_ratio, "opening ratio B = sum S_B / W_F")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--kappa-f", margs->kappa_f, "longitudinal stress coefficient, incoming flow")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--kappa-o", margs->kappa_o, "longitudinal stress coefficient, outflow")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--gamma-r", margs->gamma_r, "run-up correction gamma_r in Eq. 9")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(bb::cli::finite_number());
     m->add_option("--alpha0", margs->alpha0,
                   "alpha_0 in Eq. 9: a number, or 'eq21' (9.3 N_Fr^-1.9)")
         ->capture_default_str();

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 
 namespace bb::json {
@@ -134,10 +136,122 @@ bool Value::get_bool(const std::string& key, bool fallback) const {
 }
 Value& Value::operator[](const std::string& key) { return object_mut()[key]; }
 
+namespace {
+
+// Arrays and objects inside each other deeper than this are refused before they are parsed: the
+// conversion to a Value (and a Value's destructor) recurse once per level, and 20,000 levels
+// overflowed the stack (rc 139). Every file of this project nests fewer than ten.
+constexpr int kMaxDepth = 256;
+
+// Throws bb::UserError at the line and column of the first bracket past kMaxDepth. Strings and
+// comments are skipped; whatever else is wrong with the text is left to the parser.
+void check_depth(const std::string& text, const std::string& source_name) {
+    int depth = 0;
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i < text.size(); ++i, ++col) {
+        const char c = text[i];
+        if (c == '\n') {
+            ++line;
+            col = 0;
+        } else if (c == '"') {
+            for (++i, ++col; i < text.size() && text[i] != '"'; ++i, ++col) {
+                if (text[i] == '\\') ++i, ++col;
+                if (i < text.size() && text[i] == '\n') ++line, col = 0;
+            }
+        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
+            while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+        } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+            for (i += 2, col += 2; i < text.size() && text.compare(i, 2, "*/") != 0; ++i, ++col)
+                if (text[i] == '\n') ++line, col = 0;
+            ++i, ++col;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxDepth)
+                throw UserError(source_name + ":" + std::to_string(line) + ":" +
+                                std::to_string(col) + ": arrays and objects nested deeper than " +
+                                std::to_string(kMaxDepth) + " levels");
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+}
+
+// "<line>:<col>" of the first occurrence of `token`, for a message the library gives without a
+// position; "" when not found.
+std::string position_of(const std::string& text, const std::string& token) {
+    const size_t at = text.find(token);
+    if (at == std::string::npos) return "";
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i < at; ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            col = 1;
+        } else {
+            ++col;
+        }
+    }
+    return std::to_string(line) + ":" + std::to_string(col);
+}
+
+// The first number of `text` (outside strings) that does not fit a double, e.g. 1e400.
+std::string overflowing_number(const std::string& text) {
+    bool in_string = false;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (c == '\\')
+                ++i;
+            else if (c == '"')
+                in_string = false;
+            continue;
+        }
+        if (c == '"') {
+            in_string = true;
+        } else if (c == '-' || (c >= '0' && c <= '9')) {
+            size_t j = i + 1;
+            while (j < text.size() && std::strchr("0123456789eE+-.", text[j])) ++j;
+            const std::string token = text.substr(i, j - i);
+            if (!std::isfinite(std::strtod(token.c_str(), nullptr))) return token;
+            i = j - 1;
+        }
+    }
+    return "";
+}
+
+// A key given twice in one object: the library keeps the last silently.
+struct DuplicateKey {
+    std::string key;
+};
+
+}  // namespace
+
 Value parse(const std::string& text, const std::string& source_name) {
+    check_depth(text, source_name);
+    // Keys seen in each open object, innermost last.
+    std::vector<std::vector<std::string>> keys;
+    const Lib::parser_callback_t unique_keys = [&keys](int, Lib::parse_event_t event, Lib& parsed) {
+        if (event == Lib::parse_event_t::object_start) keys.emplace_back();
+        if (event == Lib::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+        if (event == Lib::parse_event_t::key && !keys.empty()) {
+            const std::string k = parsed.get<std::string>();
+            auto& seen = keys.back();
+            if (std::find(seen.begin(), seen.end(), k) != seen.end()) throw DuplicateKey{k};
+            seen.push_back(k);
+        }
+        return true;
+    };
     try {
         // Comments (// and /* */) are allowed in human-written scene and profile files.
-        return from_lib(Lib::parse(text, nullptr, true, true));
+        return from_lib(Lib::parse(text, unique_keys, true, true));
+    } catch (const DuplicateKey& d) {
+        throw UserError(source_name + ": the key '" + d.key +
+                        "' is given twice in one object (the last would silently win)");
+    } catch (const Lib::out_of_range& e) {
+        // Only numbers are range-checked while parsing ("number overflow", 1e400).
+        const std::string token = overflowing_number(text);
+        const std::string where = token.empty() ? "" : position_of(text, token);
+        throw UserError(source_name + (where.empty() ? "" : ":" + where) + ": the number " +
+                        (token.empty() ? std::string() : "'" + token + "' ") +
+                        "is out of range (larger than a double holds)");
     } catch (const Lib::parse_error& e) {
         // Name the line and column of the offending byte, then the library's reason.
         size_t line = 1, col = 1;
@@ -193,15 +307,7 @@ void check_keys(const Value& object, const std::vector<std::string>& allowed,
 }
 
 void write_file(const std::string& path, const Value& value, int indent) {
-    std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp);
-        if (!out) throw UserError("cannot write '" + path + "'");
-        out << dump(value, indent);
-        if (!out) throw UserError("write failed for '" + path + "'");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-        throw UserError("cannot rename '" + tmp + "' to '" + path + "'");
+    io::write_file_atomically(path, dump(value, indent));
 }
 
 }  // namespace bb::json

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "bytes.hpp"
+#include "io/atomic_write.hpp"
 #include "io/error.hpp"
 #include "run.hpp"
 
@@ -15,7 +16,7 @@ namespace {
 // an approach is a cache of one results folder, not an exchange format.
 constexpr Frame kFrame = {{'b', 'b', 'a', 'p', 'p', 'r', 'c', 'h'},
                           {'b', 'b', 'a', 'p', 'e', 'n', 'd', '\0'},
-                          1,
+                          2,  // 2: with the checksum
                           "an approach file"};
 
 }  // namespace
@@ -73,7 +74,7 @@ void write_approach(const std::string& path, const Approach& a) {
     open_frame(w, kFrame);
     put_approach(w, a);
     close_frame(w, kFrame);
-    write_file_atomically(path, w.bytes, "shared approach");
+    io::write_file_atomically(path, w.bytes, "the shared approach");
 }
 
 std::optional<Approach> read_approach(const std::string& path, const std::string& key,
