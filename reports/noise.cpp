@@ -28,12 +28,6 @@ double mean_of(const std::vector<double>& x) {
     return s / double(x.size());
 }
 
-// ℓ of the gamma model up to a constant: Σ k_c (−η_c − y_c e^{−η_c}).
-double loglik(const Eigen::VectorXd& k, const Eigen::VectorXd& y, const Eigen::VectorXd& eta) {
-    double l = 0;
-    for (Eigen::Index i = 0; i < y.size(); ++i) l += k[i] * (-eta[i] - y[i] * std::exp(-eta[i]));
-    return l;
-}
 }  // namespace
 
 // ---- statistics ---------------------------------------------------------------------------------
@@ -86,46 +80,57 @@ double TrendFit::sigma_at(double delta_m, double slope_deg) const {
 }
 
 std::optional<TrendFit> fit_trend(const std::vector<Replicas>& groups) {
-    std::vector<const Replicas*> use;
-    std::vector<double> s2;
-    for (const auto& g : groups)
-        if (const auto v = g.rel_variance()) use.push_back(&g), s2.push_back(*v);
-    const Eigen::Index n = Eigen::Index(use.size());
-    if (n < 5) return std::nullopt;  // three coefficients need some freedom left
-    Eigen::VectorXd k(n), y(n);
+    struct Obs {
+        double k, y;
+        Eigen::Vector3d x;
+    };
+    std::vector<Obs> obs;
     double kw = 0, ld = 0, sl = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-        k[i] = use[size_t(i)]->dof() / 2.0, y[i] = s2[size_t(i)];
-        kw += k[i], ld += k[i] * use[size_t(i)]->log_delta, sl += k[i] * use[size_t(i)]->slope_deg;
-    }
+    for (const auto& g : groups)
+        if (const auto v = g.rel_variance()) {
+            const double k = g.dof() / 2.0;
+            obs.push_back({k, *v, Eigen::Vector3d(1.0, g.log_delta, g.slope_deg)});
+            kw += k, ld += k * g.log_delta, sl += k * g.slope_deg;
+        }
+    if (obs.size() < 5) return std::nullopt;  // three coefficients need some freedom left
     TrendFit f;
-    f.groups = int(n);
+    f.groups = int(obs.size());
     f.mean_log_delta = ld / kw, f.mean_slope = sl / kw;
-    Eigen::MatrixXd X(n, 3);
-    for (Eigen::Index i = 0; i < n; ++i)
-        X.row(i) << 1.0, use[size_t(i)]->log_delta - f.mean_log_delta,
-            use[size_t(i)]->slope_deg - f.mean_slope;
+    for (auto& o : obs) o.x[1] -= f.mean_log_delta, o.x[2] -= f.mean_slope;
+    // ℓ of the gamma model up to a constant: Σ k (−η − y e^{−η}).
+    auto loglik = [&](const Eigen::Vector3d& beta) {
+        double l = 0;
+        for (const auto& o : obs) {
+            const double eta = o.x.dot(beta);
+            l += o.k * (-eta - o.y * std::exp(-eta));
+        }
+        return l;
+    };
     // The constant model's MLE is the weighted mean of s², the pooled variance.
-    const double mu0 = (k.array() * y.array()).sum() / kw;
+    double mu0 = 0;
+    for (const auto& o : obs) mu0 += o.k * o.y;
+    mu0 /= kw;
     if (!(mu0 > 0)) return std::nullopt;
-    const double l0 = loglik(k, y, Eigen::VectorXd::Constant(n, std::log(mu0)));
-    // Fisher scoring; the information XᵀKX does not depend on β under the log link.
-    const Eigen::MatrixXd info = X.transpose() * k.asDiagonal() * X;
-    const Eigen::LDLT<Eigen::MatrixXd> solve(info);
-    if (solve.info() != Eigen::Success) return std::nullopt;
+    const double l0 = loglik(Eigen::Vector3d(std::log(mu0), 0, 0));
+    // Fisher scoring; the information Σ k x xᵀ does not depend on β under the log link.
+    Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+    for (const auto& o : obs)
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) info(i, j) += o.k * o.x[i] * o.x[j];
+    const Eigen::LDLT<Eigen::Matrix3d> solve(info);
+    if (solve.info() != Eigen::Success || !(solve.vectorD().minCoeff() > 0)) return std::nullopt;
     Eigen::Vector3d beta(std::log(mu0), 0, 0);
     for (int it = 0; it < 200; ++it) {
-        const Eigen::VectorXd eta = X * beta;
-        Eigen::VectorXd r(n);
-        for (Eigen::Index i = 0; i < n; ++i) r[i] = k[i] * (y[i] * std::exp(-eta[i]) - 1);
-        const Eigen::Vector3d step = solve.solve(X.transpose() * r);
+        Eigen::Vector3d score = Eigen::Vector3d::Zero();
+        for (const auto& o : obs) score += o.k * (o.y * std::exp(-o.x.dot(beta)) - 1) * o.x;
+        const Eigen::Vector3d step = solve.solve(score);
         beta += step;
         if (step.cwiseAbs().maxCoeff() < 1e-12) break;
     }
-    const Eigen::MatrixXd cov = solve.solve(Eigen::MatrixXd::Identity(3, 3));
+    const Eigen::Matrix3d cov = info.inverse();
     f.a = beta[0], f.b_log_delta = beta[1], f.c_slope = beta[2];
     f.se_b = std::sqrt(cov(1, 1)), f.se_c = std::sqrt(cov(2, 2));
-    f.lr = std::max(0.0, 2 * (loglik(k, y, X * beta) - l0));
+    f.lr = std::max(0.0, 2 * (loglik(beta) - l0));
     f.p = boost::math::cdf(boost::math::complement(boost::math::chi_squared(2), f.lr));
     f.keep = f.p < 0.05;
     return f;
