@@ -110,7 +110,9 @@ void register_noise_command(CLI::App& app) {
                 report::noise::rejudge_diff(o->verdicts, ref::reference_dir(), &model);
             std::cout << "# Noise verdicts of " << o->verdicts
                       << " against the noise model of the '" << model.profile << "' profile ("
-                      << path << ")\n"
+                      << (o->model.empty() ? std::string("experiments/noise/noise_model.json")
+                                           : o->model)
+                      << ")\n"
                       << report::noise::verdict_table_text(report::summary_stats(rows));
             return;
         }
@@ -118,6 +120,7 @@ void register_noise_command(CLI::App& app) {
             throw UserError("--replica: give at least two replicas (LABEL=PATH)");
         std::vector<report::noise::ReplicaSource> src;
         std::string made = "bafflebench noise --set " + o->set + " --profile " + o->profile;
+        std::string made_dirs;
         for (const auto& r : o->replicas) {
             const auto eq = r.find('=');
             if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
@@ -125,15 +128,20 @@ void register_noise_command(CLI::App& app) {
             const std::string label = r.substr(0, eq), path = r.substr(eq + 1);
             if (!std::filesystem::exists(path))
                 throw UserError("--replica '" + r + "': no such file or folder '" + path + "'");
-            src.push_back({path, label + " (" +
-                                     (std::filesystem::path(path).extension() == ".csv"
-                                          ? path
-                                          : "results of sweep --set " + o->set + " --fidelity " +
-                                                o->profile + " --" + label) +
-                                     ")"});
-            made += " --replica " + label + "=" +
-                    (std::filesystem::path(path).extension() == ".csv" ? path : "DIR_" + label);
+            // A label seedK names the sweep that made a results folder: --seed K.
+            const bool csv = std::filesystem::path(path).extension() == ".csv";
+            const std::string seed = label.rfind("seed", 0) == 0 && label.size() > 4
+                                         ? " --seed " + label.substr(4)
+                                         : std::string();
+            const std::string sweep = "bafflebench sweep --set " + o->set + " --fidelity " +
+                                      o->profile + seed + " --out DIR_" + label;
+            src.push_back({path, label + " (" + (csv ? path : "results of " + sweep) + ")"});
+            made += " --replica " + label + "=" + (csv ? path : "DIR_" + label);
+            if (!csv)
+                made_dirs += (made_dirs.empty() ? "" : "; ") + std::string("DIR_") + label +
+                             " from " + sweep;
         }
+        if (!made_dirs.empty()) made += " (" + made_dirs + ")";
         std::vector<std::string> names;
         for (const auto& c : exp::case_set({o->set})) names.push_back(c.name);
         auto model = report::noise::build(src, names, o->profile, made);
