@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <random>
 #include <set>
@@ -351,6 +353,35 @@ TEST(NoiseTrade, ProfileLineCarriesTwoSigmaAndSaysWhetherTheErrorIsBeyondIt) {
     const std::string tight = bb::report::profile_measurement("quick", set);
     EXPECT_NE(tight.find("± 8.5 %"), std::string::npos) << tight;
     EXPECT_NE(tight.find("beyond the noise"), std::string::npos) << tight;
+}
+
+}  // namespace
+
+namespace {
+
+// reports/reference/noise-verdicts.txt is the committed diff.json judged by the committed noise
+// model: it fails when either has moved past it (regenerate with its `made with` line).
+TEST(NoiseModelFile, CommittedNoiseVerdictsAreCurrent) {
+    const fs::path file = fs::path(BB_SOURCE_DIR) / "reports/reference/noise-verdicts.txt";
+    const fs::path diff = fs::path(BB_SOURCE_DIR) / "reports/reference/diff.json";
+    ASSERT_TRUE(fs::exists(file));
+    const nz::Model m = *nz::load_default();
+    const std::string now = nz::verdict_table_text(
+        bb::report::summary_stats(nz::rejudge_diff(diff.string(), bb::ref::reference_dir(), &m)));
+    std::ifstream in(file);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(now), std::string::npos) << "noise-verdicts.txt is stale; now:\n" << now;
+    // The README quotes its count of consistent cells.
+    int consistent = 0, judged = 0;
+    for (const auto& s :
+         bb::report::summary_stats(nz::rejudge_diff(diff.string(), bb::ref::reference_dir(), &m)))
+        consistent += s.consistent, judged += s.noise_judged;
+    std::ifstream rd(fs::path(BB_SOURCE_DIR) / "README.md");
+    std::string readme((std::istreambuf_iterator<char>(rd)), std::istreambuf_iterator<char>());
+    std::replace(readme.begin(), readme.end(), '\n', ' ');  // a figure may wrap across lines
+    const std::string quoted = std::to_string(consistent) + " of " + std::to_string(judged) +
+                               " table cells are consistent";
+    EXPECT_NE(readme.find(quoted), std::string::npos) << "README should say: " << quoted;
 }
 
 }  // namespace
