@@ -10,32 +10,12 @@
 #include <functional>
 #include <string>
 
+#include "cli_fixture.hpp"
 #include "fixture.hpp"
-
-namespace bb {
-void register_report_commands(CLI::App& app);
-void register_fitting_commands(CLI::App& app);
-}  // namespace bb
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// The command's error message ("" on success).
-std::string cli(const std::string& line) {
-    CLI::App app;
-    bb::register_report_commands(app);
-    bb::register_fitting_commands(app);
-    testing::internal::CaptureStdout();
-    std::string err;
-    try {
-        app.parse(line, false);
-    } catch (const std::exception& e) {
-        err = e.what();
-    }
-    testing::internal::GetCapturedStdout();
-    return err;
-}
 
 std::string slurp(const fs::path& p) {
     std::ifstream f(p);
@@ -92,15 +72,16 @@ TEST(ReferenceLoader, ReportAndFitRefuseTheSameDamagedTablesNamingFileAndLine) {
         ASSERT_EQ(slurp(ref / t3).size() > 0, true);
         d.apply(ref);
         const std::string report =
-            cli("report --no-plots --results " + res.string() + " --out " +
-                (root / "out").string() + " --reference-dir " + ref.string());
+            bbtest::run_cli("report --no-plots --results " + res.string() + " --out " +
+                            (root / "out").string() + " --reference-dir " + ref.string());
         EXPECT_NE(report.find(d.says), std::string::npos) << "report: '" << report << "'";
-        const std::string fit = cli("fit --source published --reference-dir " + ref.string());
+        const std::string fit =
+            bbtest::run_cli("fit --source published --reference-dir " + ref.string());
         EXPECT_NE(fit.find(d.says), std::string::npos) << "fit: '" << fit << "'";
     }
     // The undamaged folder passes both.
     fs::remove_all(root / "ref");
     const fs::path ref = bbtest::make_reference(root);
-    EXPECT_EQ(cli("fit --source published --reference-dir " + ref.string()), "");
+    EXPECT_EQ(bbtest::run_cli("fit --source published --reference-dir " + ref.string()), "");
     fs::remove_all(root);
 }

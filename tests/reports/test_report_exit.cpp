@@ -13,6 +13,7 @@
 #include <iterator>
 #include <string>
 
+#include "cli_fixture.hpp"
 #include "fixture.hpp"
 #include "io/error.hpp"
 
@@ -22,21 +23,6 @@ void register_report_commands(CLI::App& app);
 
 namespace {
 
-// The command's error message ("" on success).
-std::string report_cli(const std::string& line) {
-    CLI::App app;
-    bb::register_report_commands(app);
-    testing::internal::CaptureStdout();
-    std::string err;
-    try {
-        app.parse(line, false);
-    } catch (const std::exception& e) {
-        err = e.what();
-    }
-    testing::internal::GetCapturedStdout();
-    return err;
-}
-
 TEST(ReportExit, UnusableResultsFailTheCommandAfterTheReportIsWritten) {
     const auto root = bbtest::fresh_dir("exit");
     const auto ref = bbtest::make_reference(root);
@@ -44,11 +30,11 @@ TEST(ReportExit, UnusableResultsFailTheCommandAfterTheReportIsWritten) {
     bbtest::write_case(res, "mono-d10-a35-free", {{"u_f_max", 3.78}}, 1);
     const std::string line = "report --no-plots --results " + res.string() + " --out " +
                              (root / "out").string() + " --reference-dir " + ref.string();
-    EXPECT_EQ(report_cli(line), "");
+    EXPECT_EQ(bbtest::run_cli(line), "");
     // A truncated file (what a full disk used to leave) and one marked incomplete.
     std::ofstream(res / "mono-d10-a35-baffle.h5") << "not HDF5";
     bbtest::write_case(res, "mono-d7-a25-free", {{"u_f_max", 2.68}}, 0);
-    const std::string m = report_cli(line);
+    const std::string m = bbtest::run_cli(line);
     EXPECT_NE(m.find("2 results file(s) could not be used"), std::string::npos) << m;
     EXPECT_NE(m.find("mono-d10-a35-baffle (unreadable"), std::string::npos) << m;
     EXPECT_NE(m.find("mono-d7-a25-free (incomplete"), std::string::npos) << m;
@@ -59,7 +45,7 @@ TEST(ReportExit, UnusableResultsFailTheCommandAfterTheReportIsWritten) {
 TEST(ReportExit, ResultsNamingAFileSaysSo) {
     const auto root = bbtest::fresh_dir("exit_file");
     std::ofstream(root / "r.h5") << "x";
-    const std::string m = report_cli("report --results " + (root / "r.h5").string());
+    const std::string m = bbtest::run_cli("report --results " + (root / "r.h5").string());
     EXPECT_NE(m.find("is a file, not a folder"), std::string::npos) << m;
     std::filesystem::remove_all(root);
 }
@@ -122,7 +108,7 @@ TEST(ReportExit, ASecondReportIntoTheSameFolderIsRefused) {
     const auto out = root / "out";
     const std::string line = "report --no-plots --results " + res.string() + " --out " +
                              out.string() + " --reference-dir " + ref.string();
-    ASSERT_EQ(report_cli(line), "");
+    ASSERT_EQ(bbtest::run_cli(line), "");
     // Another report holding the folder's lock (a child process, as a second command would).
     int fds[2];
     ASSERT_EQ(pipe(fds), 0);
@@ -136,13 +122,13 @@ TEST(ReportExit, ASecondReportIntoTheSameFolderIsRefused) {
     }
     char c = 0;
     ASSERT_EQ(read(fds[0], &c, 1), 1);
-    const std::string m = report_cli(line);
+    const std::string m = bbtest::run_cli(line);
     kill(holder, SIGKILL);
     waitpid(holder, nullptr, 0);
     close(fds[0]);
     close(fds[1]);
     EXPECT_NE(m.find("another report is being written into " + out.string()), std::string::npos)
         << m;
-    EXPECT_EQ(report_cli(line), "") << "free again once the other has ended";
+    EXPECT_EQ(bbtest::run_cli(line), "") << "free again once the other has ended";
     std::filesystem::remove_all(root);
 }
