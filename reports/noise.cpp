@@ -275,6 +275,64 @@ Model build(const std::vector<ReplicaSource>& sources, const std::vector<std::st
     return m;
 }
 
+std::vector<MetricBias> paired_bias(const ReplicaSource& base, const ReplicaSource& against,
+                                    const std::vector<std::string>& cases) {
+    std::vector<std::string> metrics;
+    for (const auto* s : {&base, &against})
+        if (is_cases_csv(s->path)) {
+            metrics = metric_columns(csv::read_file(s->path));
+            break;
+        }
+    if (metrics.empty())
+        throw UserError("no cases.csv among the two sources: its columns name the metrics");
+    const SourceValues b = read_source(base, cases, metrics);
+    const SourceValues a = read_source(against, cases, metrics);
+    std::vector<MetricBias> out;
+    for (const std::string variant : {"free", "baffle"})
+        for (const auto& metric : metrics) {
+            MetricBias mb;
+            mb.variant = variant, mb.metric = metric;
+            for (const auto& name : cases) {
+                if (variant_of(name) != variant) continue;
+                const auto bi = b.by_case.find(name), ai = a.by_case.find(name);
+                if (bi == b.by_case.end() || ai == a.by_case.end()) continue;
+                const auto bv = bi->second.find(metric), av = ai->second.find(metric);
+                if (bv == bi->second.end() || av == ai->second.end() || av->second == 0) continue;
+                mb.cases.push_back(name);
+                mb.differences.push_back(bv->second / av->second - 1);
+            }
+            if (mb.differences.empty()) continue;
+            mb.mean = t_interval(mb.differences);
+            out.push_back(mb);
+        }
+    return out;
+}
+
+std::string render_bias_text(const std::vector<MetricBias>& bias, const std::string& base_label,
+                             const std::string& against_label) {
+    std::string t = "# Fidelity bias: " + base_label + " / " + against_label +
+                    " - 1, paired by case (same case, same packing seed)\n# mean with its 95 % "
+                    "Student-t interval over the pairs\n";
+    char line[256];
+    std::snprintf(line, sizeof line, "%-7s %-26s %5s %9s %22s\n", "variant", "metric", "pairs",
+                  "mean", "95% CI");
+    t += line;
+    for (const auto& b : bias) {
+        char ci[64] = "-", mean[32] = "-";
+        if (b.mean) {
+            std::snprintf(mean, sizeof mean, "%+.2f%%", 100 * b.mean->mean);
+            std::snprintf(ci, sizeof ci, "[%+.2f, %+.2f] %%", 100 * b.mean->low,
+                          100 * b.mean->high);
+        } else if (b.differences.size() == 1) {
+            std::snprintf(mean, sizeof mean, "%+.2f%%", 100 * b.differences[0]);
+        }
+        std::snprintf(line, sizeof line, "%-7s %-26s %5zu %9s %22s\n", b.variant.c_str(),
+                      b.metric.c_str(), b.differences.size(), mean, ci);
+        t += line;
+    }
+    return t;
+}
+
 json::Value to_json(const Model& m) {
     json::Array metrics;
     for (const auto& mn : m.metrics) {

@@ -91,6 +91,20 @@ struct ReplicaSource {
 Model build(const std::vector<ReplicaSource>& sources, const std::vector<std::string>& cases,
             const std::string& profile, const std::string& made_with);
 
+// The fidelity's bias: per metric, the paired relative difference base/against − 1 over the cases
+// both sources hold (e.g. quick's reference runs against fast runs of the same cases and seed),
+// with its 95 % Student-t interval. A pair needs both values finite and `against` nonzero.
+struct MetricBias {
+    std::string variant, metric;
+    std::vector<std::string> cases;
+    std::vector<double> differences;
+    std::optional<MeanInterval> mean;  // nullopt for fewer than two pairs
+};
+std::vector<MetricBias> paired_bias(const ReplicaSource& base, const ReplicaSource& against,
+                                    const std::vector<std::string>& cases);
+std::string render_bias_text(const std::vector<MetricBias>& bias, const std::string& base_label,
+                             const std::string& against_label);
+
 json::Value to_json(const Model& m);
 Model from_json(const json::Value& v, const std::string& source_name);
 // Default file: experiments/noise/noise_model.json of the source tree; nullopt when absent.

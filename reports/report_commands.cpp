@@ -75,6 +75,7 @@ void register_noise_command(CLI::App& app) {
     struct Opts {
         std::vector<std::string> replicas;
         std::string set = "noise", profile = "quick", out, verdicts, model, engine;
+        std::vector<std::string> bias;
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand(
@@ -94,12 +95,36 @@ void register_noise_command(CLI::App& app) {
     cmd->add_option("--engine", o->engine,
                     "which engine made the runs, in words (default: the revisions the results "
                     "record)");
+    cmd->add_option("--bias", o->bias,
+                    "BASE=PATH AGAINST=PATH: the paired relative difference of two fidelities "
+                    "over the cases of --set both hold (e.g. quick=reports/reference/cases.csv "
+                    "fast=DIR), printed per metric with its 95 % interval")
+        ->expected(2);
     cmd->add_option("--verdicts", o->verdicts,
                     "a diff.json: print its table cells' noise verdicts per quantity instead");
     cmd->add_option(
         "--model", o->model,
         "with --verdicts: the noise model (default: experiments/noise/noise_model.json)");
     cmd->callback([o] {
+        if (!o->bias.empty()) {
+            std::vector<report::noise::ReplicaSource> two;
+            std::vector<std::string> labels;
+            for (const auto& r : o->bias) {
+                const auto eq = r.find('=');
+                if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
+                    throw UserError("--bias '" + r + "': expected LABEL=PATH");
+                const std::string path = r.substr(eq + 1);
+                if (!std::filesystem::exists(path))
+                    throw UserError("--bias '" + r + "': no such file or folder '" + path + "'");
+                two.push_back({path, r.substr(0, eq)});
+                labels.push_back(r.substr(0, eq));
+            }
+            std::vector<std::string> names;
+            for (const auto& c : exp::case_set({o->set})) names.push_back(c.name);
+            std::cout << report::noise::render_bias_text(
+                report::noise::paired_bias(two[0], two[1], names), labels[0], labels[1]);
+            return;
+        }
         if (!o->verdicts.empty()) {
             const std::string path = o->model.empty() ? report::noise::default_path() : o->model;
             if (!std::filesystem::exists(path))

@@ -2,6 +2,7 @@
 // known truth: a perfect reproduction plus the noise the rule assumes, and the same with one
 // quantity biased (reference_tables/README.md, "The second verdict").
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -382,6 +383,39 @@ TEST(NoiseModelFile, CommittedNoiseVerdictsAreCurrent) {
     const std::string quoted = std::to_string(consistent) + " of " + std::to_string(judged) +
                                " table cells are consistent";
     EXPECT_NE(readme.find(quoted), std::string::npos) << "README should say: " << quoted;
+}
+
+}  // namespace
+
+namespace {
+
+// The fidelity's bias: base/against − 1 paired by case. Three pairs of 110, 105, 120 against
+// 100: +10, +5, +20 %, mean +11.667 %, s = 7.6376 %, t(0.975, 2) = 4.302653: half-width 18.973 %.
+TEST(NoiseBias, PairedRelativeDifferenceWithItsInterval) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("bb_noise_bias_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    auto write = [&](const std::string& name, const std::vector<double>& v) {
+        std::ofstream f(dir / name);
+        f << "case,state,fidelity,end_reason,F_R1_peak\n"
+          << "mono-d10-a35-baffle,current,quick,x," << v[0] << "\n"
+          << "mono-d16-a25-baffle,current,quick,x," << v[1] << "\n"
+          << "mono-d7-a25-baffle,current,quick,x," << v[2] << "\n"
+          << "mono-d8-a30-baffle,current,quick,x,\n";  // no value: no pair
+    };
+    write("base.csv", {110, 105, 120});
+    write("against.csv", {100, 100, 100});
+    const std::vector<std::string> cases = {"mono-d10-a35-baffle", "mono-d16-a25-baffle",
+                                            "mono-d7-a25-baffle", "mono-d8-a30-baffle"};
+    const auto bias = nz::paired_bias({(dir / "base.csv").string(), "quick"},
+                                      {(dir / "against.csv").string(), "fast"}, cases);
+    ASSERT_EQ(bias.size(), 1u);
+    EXPECT_EQ(bias[0].variant, "baffle");
+    EXPECT_EQ(bias[0].differences.size(), 3u);
+    ASSERT_TRUE(bias[0].mean);
+    EXPECT_NEAR(bias[0].mean->mean, 0.1166667, 1e-7);
+    EXPECT_NEAR(bias[0].mean->high - bias[0].mean->mean, 0.189729, 2e-6);
+    fs::remove_all(dir);
 }
 
 }  // namespace

@@ -80,6 +80,9 @@ struct TradeReport {
         o.out_dir = out.string();
         o.reference_dir = ref.string();
         o.committed_tradeoff_dir = committed.string();
+        // Nor the source tree's noise model: the errors read as measured (the noise-aware line
+        // is NoiseTrade's, test_noise.cpp).
+        o.noise_file = "none";
         o.plots = plots;
         outcome = bb::report::run(o);
         html = slurp(outcome.index_html);
