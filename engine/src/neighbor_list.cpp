@@ -1,6 +1,8 @@
 #include "bb/engine/neighbor_list.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 namespace bb::engine {
 
@@ -11,24 +13,28 @@ void CellGrid::size(const Vec3& lo, const Vec3& hi, double rmax, double skin, si
     L_ = periodic.length();
     invL_ = periodic_ ? 1.0 / L_ : 0.0;
     double h = 2 * rmax + skin;
+    // Cell counts in double until they are capped: a long would overflow for a span of 1e300.
+    double nx = 1, ny = 1, nz = 1;
     auto dims = [&]() {
-        nx_ = n ? static_cast<long>((hi.x - lo.x) / h) + 1 : 1;
-        nz_ = n ? static_cast<long>((hi.z - lo.z) / h) + 1 : 1;
+        nx = n ? std::floor((hi.x - lo.x) / h) + 1 : 1;
+        nz = n ? std::floor((hi.z - lo.z) / h) + 1 : 1;
         if (periodic_) {
-            ny_ = static_cast<long>(L_ / h);
-            if (ny_ < 3) ny_ = 1;
-            hy_ = L_ / static_cast<double>(ny_);
+            ny = std::floor(L_ / h);
+            if (ny < 3) ny = 1;
         } else {
-            ny_ = n ? static_cast<long>((hi.y - lo.y) / h) + 1 : 1;
-            hy_ = h;
+            ny = n ? std::floor((hi.y - lo.y) / h) + 1 : 1;
         }
     };
     dims();
     const double cap = 4.0 * static_cast<double>(n) + 1024;
-    while (static_cast<double>(nx_) * ny_ * nz_ > cap) {
+    if (!std::isfinite(nx * ny * nz))
+        throw std::invalid_argument("neighbour grid: the particles' span is not finite");
+    while (nx * ny * nz > cap) {
         h *= 1.25;
         dims();
     }
+    nx_ = static_cast<long>(nx), ny_ = static_cast<long>(ny), nz_ = static_cast<long>(nz);
+    hy_ = periodic_ ? L_ / ny : h;
     h_ = h;
     ylo_ = periodic_ ? periodic.lo : lo.y;
 }

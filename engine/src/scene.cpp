@@ -13,6 +13,8 @@
 namespace bb::engine {
 
 namespace {
+constexpr double kMaxCoordinate = 1e6;  // m
+
 Vec3 vec(const json::Value& v, const std::string& what) {
     const auto& a = v.array(what);
     if (a.size() != 3) throw UserError(what + ": expected [x, y, z]");
@@ -186,6 +188,12 @@ void add_listed_particles(const json::Value& scene, const MaterialTable& mt, Sim
         placed.materials[m] += 1;
         try {
             const Vec3 x = vec(p.at("pos"), what + ".pos");
+            // The neighbour grid spans the particles: a coordinate of 1e308 would ask it for more
+            // cells than memory holds. No scene of this engine is a thousand kilometres wide.
+            for (const double c : {x.x, x.y, x.z})
+                if (!(std::fabs(c) <= kMaxCoordinate))
+                    throw UserError(what + ".pos: each coordinate must lie within ±" +
+                                    json::dump(kMaxCoordinate, -1) + " m");
             const double r = p.at("radius").number(what + ".radius");
             sim.add_particle(x, r, m, static_cast<int>(p.get("species", 0.0)), vec_or(p, "vel", {}),
                              vec_or(p, "omega", {}));

@@ -102,6 +102,18 @@ TEST(Scene, BadParticleIsNamedByIndex) {
     EXPECT_NE(e.find("radius must be > 0"), std::string::npos) << e;
 }
 
+// Found by scripts/mutation_fuzz.py: a coordinate of 1e308 asked the neighbour grid for more
+// cells than a vector holds ("internal error: cannot create std::vector larger than max_size").
+TEST(Scene, AParticleFarOutsideAnySceneIsRefusedByName) {
+    const std::string s = std::string(R"({"dt": 1e-6, "duration": 1e-5, )") + kOneMaterial +
+                          R"(, "pairs": [{"a": "a", "b": "a"}], "particles": [
+        {"pos": [0, 0, 1], "radius": 0.005, "material": "a"},
+        {"pos": [0, 1e308, 2], "radius": 0.005, "material": "a"}]})";
+    const std::string e = error_of([&] { build_scene(json::parse(s)); });
+    EXPECT_NE(e.find("particles[1]"), std::string::npos) << e;
+    EXPECT_NE(e.find("within ±1000000 m"), std::string::npos) << e;
+}
+
 TEST(Scene, ABlockOfBillionsIsRefusedBeforeAllocation) {
     // A 10 m cube of 1 mm spheres on a 2.02 mm lattice: (10/2.02e-3)^3 ≈ 1.2e11 spheres.
     const std::string s = std::string(R"({"dt": 1e-7, "duration": 1e-6, )") + kOneMaterial +
