@@ -195,6 +195,17 @@ std::string ship_reference(const ShipRequest& r) {
                         "': nothing to ship");
     fs::create_directories(r.out_dir);
     const fs::path out(r.out_dir);
+    // The pictures report.md links (plots/<id>.png): without them a repository page shows
+    // broken images. Old ones go first, so that a picture the new report lacks is not kept.
+    const fs::path plots_in = fs::path(r.report_dir) / "plots", plots_out = out / "plots";
+    fs::remove_all(plots_out);
+    if (fs::is_directory(plots_in))
+        for (const auto& e : fs::directory_iterator(plots_in))
+            if (e.path().extension() == ".png") {
+                fs::create_directories(plots_out);
+                io::write_file_atomically((plots_out / e.path().filename()).string(),
+                                          slurp(e.path()), "a report picture");
+            }
     write_text(out / "report.md", slurp(report_md));
     write_text(out / "diff.json", slurp(diff));
     write_text(out / "fit.json", slurp(fit));
