@@ -167,6 +167,13 @@ std::vector<std::string> metric_columns(const csv::Table& t) {
     return {start + 1, t.header.end()};
 }
 
+// The metrics are the columns of the first cases.csv among the sources.
+std::vector<std::string> metrics_of(const std::vector<ReplicaSource>& sources) {
+    for (const auto& s : sources)
+        if (is_cases_csv(s.path)) return metric_columns(csv::read_file(s.path));
+    throw UserError("no cases.csv among the sources: its columns name the metrics");
+}
+
 struct SourceValues {
     std::map<std::string, std::map<std::string, double>> by_case;  // case -> metric -> value
     std::set<std::string> revisions, profiles;
@@ -227,14 +234,7 @@ Model build(const std::vector<ReplicaSource>& sources, const std::vector<std::st
     Model m;
     m.profile = profile;
     m.made_with = made_with;
-    std::vector<std::string> metrics;
-    for (const auto& s : sources)
-        if (is_cases_csv(s.path)) {
-            metrics = metric_columns(csv::read_file(s.path));
-            break;
-        }
-    if (metrics.empty())
-        throw UserError("no cases.csv among the replica sources: its columns name the metrics");
+    const std::vector<std::string> metrics = metrics_of(sources);
     std::vector<SourceValues> vals;
     std::set<std::string> revisions;
     for (const auto& s : sources) {
@@ -277,14 +277,7 @@ Model build(const std::vector<ReplicaSource>& sources, const std::vector<std::st
 
 std::vector<MetricBias> paired_bias(const ReplicaSource& base, const ReplicaSource& against,
                                     const std::vector<std::string>& cases) {
-    std::vector<std::string> metrics;
-    for (const auto* s : {&base, &against})
-        if (is_cases_csv(s->path)) {
-            metrics = metric_columns(csv::read_file(s->path));
-            break;
-        }
-    if (metrics.empty())
-        throw UserError("no cases.csv among the two sources: its columns name the metrics");
+    const std::vector<std::string> metrics = metrics_of({base, against});
     const SourceValues b = read_source(base, cases, metrics);
     const SourceValues a = read_source(against, cases, metrics);
     std::vector<MetricBias> out;

@@ -301,7 +301,7 @@ TEST(NoiseVerdict, RejudgedCommittedDiffKeepsItsToleranceVerdicts) {
 // values it stores. Regenerate with its `made_with` when this fails.
 TEST(NoiseModelFile, CommittedModelIsCurrent) {
     const std::string path = nz::default_path();
-    if (!fs::exists(path)) GTEST_SKIP() << "no " << path << " yet (bafflebench noise --out)";
+    ASSERT_TRUE(fs::exists(path)) << "no " << path << " (bafflebench noise --out writes it)";
     const nz::Model m = nz::from_json(bb::json::parse_file(path), path);
     ASSERT_FALSE(m.metrics.empty());
     std::set<std::string> set;
@@ -367,16 +367,15 @@ TEST(NoiseModelFile, CommittedNoiseVerdictsAreCurrent) {
     const fs::path diff = fs::path(BB_SOURCE_DIR) / "reports/reference/diff.json";
     ASSERT_TRUE(fs::exists(file));
     const nz::Model m = *nz::load_default();
-    const std::string now = nz::verdict_table_text(
-        bb::report::summary_stats(nz::rejudge_diff(diff.string(), bb::ref::reference_dir(), &m)));
+    const auto stats =
+        bb::report::summary_stats(nz::rejudge_diff(diff.string(), bb::ref::reference_dir(), &m));
+    const std::string now = nz::verdict_table_text(stats);
     std::ifstream in(file);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find(now), std::string::npos) << "noise-verdicts.txt is stale; now:\n" << now;
     // The README quotes its count of consistent cells.
     int consistent = 0, judged = 0;
-    for (const auto& s :
-         bb::report::summary_stats(nz::rejudge_diff(diff.string(), bb::ref::reference_dir(), &m)))
-        consistent += s.consistent, judged += s.noise_judged;
+    for (const auto& s : stats) consistent += s.consistent, judged += s.noise_judged;
     std::ifstream rd(fs::path(BB_SOURCE_DIR) / "README.md");
     std::string readme((std::istreambuf_iterator<char>(rd)), std::istreambuf_iterator<char>());
     std::replace(readme.begin(), readme.end(), '\n', ' ');  // a figure may wrap across lines
