@@ -303,6 +303,17 @@ void add_reference(CLI::App& app) {
         }
         std::string why;
         for (const auto& s : stale) why += "\n  " + s;
+        const auto undeclared = undeclared_staleness(r->out_dir, ref::reference_dir());
+        if (undeclared.empty()) {
+            // Stale only as its declared rerun says: a comparison with it is within the noise
+            // band, not "the same number".
+            std::string pend;
+            for (const auto& [k, w] : reference_pending(r->out_dir)) pend += "\n  " + k + ": " + w;
+            throw UserError(r->out_dir +
+                            " is stale, and its rerun is pending (pending.json):" + pend +
+                            "\nuntil then compare with it within the noise band, not for "
+                            "the same numbers");
+        }
         throw UserError(r->out_dir + " is stale:" + why + "\nregenerate it: make reference");
     });
 }

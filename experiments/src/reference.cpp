@@ -176,6 +176,50 @@ std::vector<std::string> reference_staleness(const std::string& dir,
     return out;
 }
 
+std::map<std::string, std::string> reference_pending(const std::string& dir) {
+    const fs::path p = fs::path(dir) / "pending.json";
+    std::map<std::string, std::string> out;
+    if (!fs::exists(p)) return out;
+    json::Value v;
+    try {
+        v = json::parse_file(p.string());
+    } catch (const std::exception& e) {
+        throw UserError(p.string() + " is unreadable: " + e.what());
+    }
+    if (!v.is_object() || !v.has("stale") || !v.at("stale").is_object())
+        throw UserError(p.string() + " has no object \"stale\" (dependency -> why it changed)");
+    for (const auto& [k, why] : v.at("stale").object()) {
+        if (k != "probes_key" && k != "definitions" && k != "tables")
+            throw UserError(p.string() + ": \"" + k +
+                            "\" is not a dependency of a reference (probes_key, definitions, "
+                            "tables)");
+        if (!why.is_string() || why.string().empty())
+            throw UserError(p.string() + ": \"" + k + "\" needs the reason it changed");
+        out[k] = why.string();
+    }
+    return out;
+}
+
+std::vector<std::string> undeclared_staleness(const std::string& dir,
+                                              const std::string& reference_dir) {
+    const auto pending = reference_pending(dir);
+    std::vector<std::string> out;
+    std::map<std::string, bool> seen;
+    for (const auto& line : reference_staleness(dir, reference_dir)) {
+        const std::string key = line.substr(0, line.find(':'));
+        if (pending.count(key)) {
+            seen[key] = true;
+            continue;
+        }
+        out.push_back(line);
+    }
+    for (const auto& [k, why] : pending)
+        if (!seen.count(k))
+            out.push_back("pending.json declares " + k +
+                          " stale, but it is current: the rerun happened, delete pending.json");
+    return out;
+}
+
 std::string ship_reference(const ShipRequest& r) {
     const std::string ref_dir = ref::reference_dir();
     const Fidelity f = load_fidelity(r.fidelity);
@@ -206,6 +250,8 @@ std::string ship_reference(const ShipRequest& r) {
                 io::write_file_atomically((plots_out / e.path().filename()).string(),
                                           slurp(e.path()), "a report picture");
             }
+    // A new reference is the rerun a pending.json waited for.
+    fs::remove(out / "pending.json");
     write_text(out / "report.md", slurp(report_md));
     write_text(out / "diff.json", slurp(diff));
     write_text(out / "fit.json", slurp(fit));

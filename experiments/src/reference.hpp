@@ -23,6 +23,18 @@ json::Value reference_dependencies(const std::string& fidelity, const std::strin
 std::vector<std::string> reference_staleness(const std::string& dir,
                                              const std::string& reference_dir);
 
+// A reference whose rerun is planned but not made yet: `pending.json` in its folder names, per
+// dependency that is allowed to be stale (probes_key, definitions, tables), why it changed.
+// Empty when the folder has no pending.json; a pending.json that is not such an object, or
+// names another dependency, is a bb::UserError.
+std::map<std::string, std::string> reference_pending(const std::string& dir);
+
+// The staleness lines of `dir` that its pending.json does not declare, and one line per
+// declaration whose dependency is no longer stale (the rerun happened: delete pending.json).
+// Empty: the reference is current, or stale only in the ways its pending rerun declares.
+std::vector<std::string> undeclared_staleness(const std::string& dir,
+                                              const std::string& reference_dir);
+
 struct ShipRequest {
     std::string results_dir = "results";
     std::string report_dir = "reports/out";  // report.md and diff.json of `bafflebench report`

@@ -151,14 +151,47 @@ TEST(Reference, CompareJudgesEachMetricAgainstTheRealisationBand) {
     EXPECT_NE(m.find("is not a reference folder"), std::string::npos) << m;
 }
 
-TEST(Reference, CommittedReferenceIsCurrent) {
+// The committed reference is current, or stale only in the ways its declared rerun
+// (reports/reference/pending.json) says; a declaration that no longer holds fails too.
+TEST(Reference, CommittedReferenceIsCurrentOrItsRerunIsDeclared) {
     const fs::path dir = fs::path(BB_SOURCE_DIR) / "reports" / "reference";
-    const auto stale = exp::reference_staleness(dir.string(), ref::reference_dir());
+    const auto stale = exp::undeclared_staleness(dir.string(), ref::reference_dir());
     std::string why;
     for (const auto& s : stale) why += "\n  " + s;
     EXPECT_TRUE(stale.empty()) << dir.string() << " is stale:" << why
                                << "\nregenerate it: make reproduce FIDELITY=quick JOBS=2 && make "
-                                  "reference FIDELITY=quick";
+                                  "reference FIDELITY=quick (or declare the rerun in "
+                                  "pending.json)";
+}
+
+TEST(Reference, APendingRerunExcusesOnlyWhatItDeclares) {
+    const Stamped s = stamped("ref_pending");
+    auto pend = [&](const std::string& text) { std::ofstream(s.ref / "pending.json") << text; };
+    // Current, nothing declared: nothing to say.
+    EXPECT_TRUE(exp::undeclared_staleness(s.ref.string(), s.tables.string()).empty());
+    // A changed tolerance, declared: excused.
+    std::ofstream(s.tables / "tolerances.csv", std::ios::app) << "Table 3,u_f_max,0.5,,loosened\n";
+    pend(R"({"stale": {"tables": "the claims of the rerun"}})");
+    EXPECT_TRUE(exp::undeclared_staleness(s.ref.string(), s.tables.string()).empty());
+    EXPECT_EQ(exp::reference_pending(s.ref.string()).at("tables"), "the claims of the rerun");
+    // A declaration that does not hold (the probes are current) is a line of its own.
+    pend(R"({"stale": {"tables": "claims", "probes_key": "new choices"}})");
+    auto lines = exp::undeclared_staleness(s.ref.string(), s.tables.string());
+    ASSERT_EQ(lines.size(), 1u);
+    EXPECT_NE(lines[0].find("declares probes_key stale, but it is current"), std::string::npos)
+        << lines[0];
+    // Another staleness than the declared one is not excused.
+    pend(R"({"stale": {"definitions": "a metric"}})");
+    lines = exp::undeclared_staleness(s.ref.string(), s.tables.string());
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_EQ(lines[0].rfind("tables:", 0), 0u) << lines[0];
+    // A malformed declaration is refused by name.
+    pend(R"({"stale": {"engine": "x"}})");
+    std::string m = test::message_of([&] { exp::reference_pending(s.ref.string()); });
+    EXPECT_NE(m.find("\"engine\" is not a dependency"), std::string::npos) << m;
+    pend(R"({"stale": {"tables": ""}})");
+    m = test::message_of([&] { exp::reference_pending(s.ref.string()); });
+    EXPECT_NE(m.find("needs the reason"), std::string::npos) << m;
 }
 
 TEST(Reference, AFreshStampIsCurrent) {
