@@ -134,10 +134,20 @@ double Case::min_diameter() const {
     for (const auto& s : mix) d = std::min(d, s.diameter);
     return d;
 }
-double Case::mean_diameter() const {
+double Case::mean_diameter() const { return delta > 0 ? delta : mass_mean_diameter(); }
+double Case::mass_mean_diameter() const {
     double d = 0;
     for (const auto& s : mix) d += s.mass_fraction * s.diameter;
     return d;
+}
+double Case::number_mean_diameter() const {
+    double n = 0, nd = 0;
+    for (const auto& s : mix) {
+        const double k = s.mass_fraction / (s.diameter * s.diameter * s.diameter);
+        n += k;
+        nd += k * s.diameter;
+    }
+    return n > 0 ? nd / n : 0;
 }
 std::string Case::size_key() const { return family == "mono" ? "d" + num(diameter_mm) : psd; }
 

@@ -20,11 +20,16 @@ struct Case {
     double slope_deg = 0;
     std::string variant;  // baffle | free
     std::vector<Species> mix;
+    // > 0: the diameter delta as the choice `delta` reads it (experiments/CHOICES.md); 0: the
+    // mass-weighted mean, the default. mean_diameter() returns it.
+    double delta = 0;
     bool baffles() const { return variant == "baffle"; }
     std::string twin() const;  // the other variant's name
     double max_diameter() const;
     double min_diameter() const;
-    double mean_diameter() const;            // mass-weighted
+    double mean_diameter() const;            // delta: mass-weighted unless `delta` says otherwise
+    double mass_mean_diameter() const;       // sum w_k d_k, w the mass fractions
+    double number_mean_diameter() const;     // sum n_k d_k, n_k proportional to w_k / d_k^3
     std::string size_key() const;            // d10 or psd3: what the settled packing depends on
     std::vector<std::string> feeds() const;  // published table cells this case feeds
 };

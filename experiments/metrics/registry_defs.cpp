@@ -112,6 +112,51 @@ std::vector<Probe> row_probes() {
     return out;
 }
 
+// The series of the recorded alternatives of the metric choices (experiments/CHOICES.md, "How a
+// metric reads the probes"): each is its default's definition in another window or of another
+// subset, so that an alternative's effect is measured on the very run of the default.
+std::vector<Probe> alternative_probes() {
+    std::vector<Probe> out;
+    const std::vector<std::pair<std::string, std::string>> m1_windows = {
+        {"alt/m1_side=downstream/",
+         "M1 past R1: x in [x_R1 + 30 mm, x_R1 + 30 mm + 4 delta) (choice m1_side=downstream)"},
+        {"alt/delta=number/",
+         "M1 of 4 delta, delta the number-weighted mean diameter (choice delta=number; mixtures "
+         "only)"},
+        {"alt/delta=coarse/",
+         "M1 of 4 delta, delta the coarse species' diameter (choice delta=coarse; mixtures "
+         "only)"},
+    };
+    for (const auto& [pre, where] : m1_windows)
+        for (const char* q : {"n_particles", "mass", "h_f", "u_f", "u_mass", "phi_f"})
+            out.push_back({pre + "m1/" + q,
+                           std::string(q) == "n_particles" ? "-"
+                           : std::string(q) == "mass"      ? "kg"
+                           : std::string(q) == "h_f"       ? "m"
+                           : std::string(q) == "phi_f"     ? "-"
+                                                           : "m/s",
+                           where, "m1/" + std::string(q) + " in this window", Scope::all});
+    out.push_back({"alt/velocity=speed/m1/u_f", "m/s", "M1",
+                   "mean of the spheres' speeds |v| (choice velocity=speed); NaN as m1/h_f",
+                   Scope::all});
+    for (const char* R : {"R1", "R2"}) {
+        const std::string r = R;
+        out.push_back({"alt/runup_layer=flowing/runup/" + r, "m", "the run-up slab of " + r,
+                       "runup/" + r +
+                           " of the spheres faster than static_speed only (choice "
+                           "runup_layer=flowing: the flowing layer's top)",
+                       Scope::baffle});
+        for (const char* d : {"number", "coarse"})
+            out.push_back({std::string("alt/delta=") + d + "/runup/" + r, "m",
+                           "a slab of 3 delta upstream of " + r,
+                           "runup/" + r + " with delta the " +
+                               (std::string(d) == "number" ? "number-weighted mean" : "coarse") +
+                               " diameter (choice delta=" + d + "; mixtures only)",
+                           Scope::bi});
+    }
+    return out;
+}
+
 std::vector<Probe> energy_probes() {
     const std::string all = "every sphere in the domain; datum at the distal end (Eq. 3)";
     return {
@@ -161,7 +206,10 @@ double froude(double u, double h, const CaseView& v) {
 // Index of the first sample at which the flow front has reached M1's upstream end, -1 if never.
 long front_at_m1(const CaseView& v) {
     const auto& x = v.s("m1/x_front");
-    const double entry = exp::flume::m1_slab(v.spec().mean_diameter()).lo;
+    // Where M1 begins under the run's choices (m1_side, delta), as the run recorded it.
+    const double recorded = v.attr("m1_entry_x");
+    const double entry =
+        std::isfinite(recorded) ? recorded : exp::flume::m1_slab(v.spec().mean_diameter()).lo;
     for (size_t i = 0; i < x.size(); ++i)
         if (x[i] >= entry) return static_cast<long>(i);
     return -1;
@@ -798,7 +846,7 @@ std::vector<Metric> energy_pair_metrics() {
 const std::vector<Probe>& probes() {
     static const std::vector<Probe> all = [] {
         std::vector<Probe> v = flow_probes();
-        for (auto* part : {row_probes, energy_probes}) {
+        for (auto* part : {row_probes, energy_probes, alternative_probes}) {
             auto more = part();
             v.insert(v.end(), more.begin(), more.end());
         }

@@ -46,6 +46,23 @@ Probes::Probes(const Case& c, const Fidelity& f, const FlumeScene& scene)
             std::snprintf(nm, sizeof nm, "_d%.0f", sp.diameter * 1e3);
             species_suffix_.push_back(nm);
         }
+    // The default windows, then those of the recorded alternatives (choices.hpp): M1 past R1;
+    // for a mixture, M1 and the run-up slab of the number-weighted mean and the coarse diameter.
+    m1_windows_.push_back({"m1/", m1_, m1_min_});
+    m1_windows_.push_back({"alt/m1_side=downstream/m1/", slit_, m1_min_});
+    runup_windows_.push_back({"runup/", runup_slab_, false});
+    runup_windows_.push_back({"alt/runup_layer=flowing/runup/", runup_slab_, true});
+    if (c.family == "bi")
+        for (const char* d : {"number", "coarse"}) {
+            Choices ch = f.choices;
+            ch.delta = d;
+            const Case alt = ch.metric_case(c);
+            const double da = alt.mean_diameter();
+            const std::string pre = std::string("alt/delta=") + d + "/";
+            m1_windows_.push_back(
+                {pre + "m1/", flume::m1_slab(da), ch.m1_min_count(alt, f.periods)});
+            runup_windows_.push_back({pre + "runup/", runup_slab_ * da / delta_, false});
+        }
 }
 
 void Probes::sample() {
@@ -61,18 +78,28 @@ void Probes::sample() {
 void Probes::flow() {
     const auto& P = sim_.particles();
     const double W = scene_.width;
-    double cnt = 0, sz = 0, su = 0, sm = 0, smu = 0, mom_in = 0, en_in = 0, mom_out = 0, en_out = 0;
+    struct Sums {
+        double cnt = 0, sz = 0, su = 0, speed = 0, sm = 0, smu = 0;
+    };
+    std::array<Sums, 4> acc{};  // one per M1 window (at most 4)
+    const size_t nw = m1_windows_.size();
+    double mom_in = 0, en_in = 0, mom_out = 0, en_out = 0;
     for (size_t i = 0; i < P.size(); ++i) {
         const Vec3& x = P.pos[i];
         const Vec3& v = P.vel[i];
         const double m = P.mass[i];
         const double ke = 0.5 * m * dot(v, v);
+        for (size_t k = 0; k < nw; ++k)
+            if (m1_windows_[k].slab.contains(x.x)) {
+                Sums& a = acc[k];
+                a.cnt += 1;
+                a.sz += x.z;
+                a.su += v.x;
+                a.speed += std::sqrt(dot(v, v));
+                a.sm += m;
+                a.smu += m * v.x;
+            }
         if (m1_.contains(x.x)) {
-            cnt += 1;
-            sz += x.z;
-            su += v.x;
-            sm += m;
-            smu += m * v.x;
             mom_in += m * v.x * std::fabs(v.x);
             en_in += ke * v.x;
         }
@@ -81,14 +108,20 @@ void Probes::flow() {
             en_out += ke * v.x;
         }
     }
-    const bool ok = cnt >= m1_min_;
-    const double hf = ok ? 2 * sz / cnt : kNaN;
-    s_["m1/n_particles"].push_back(cnt);
-    s_["m1/mass"].push_back(sm * scene_.width_scale);
-    s_["m1/h_f"].push_back(hf);
-    s_["m1/u_f"].push_back(ok ? su / cnt : kNaN);
-    s_["m1/u_mass"].push_back(ok ? smu / sm : kNaN);
-    s_["m1/phi_f"].push_back(ok ? sm / (flume::kDensity * hf * W * m1_.length()) : kNaN);
+    for (size_t k = 0; k < nw; ++k) {
+        const M1Window& w = m1_windows_[k];
+        const Sums& a = acc[k];
+        const bool ok = a.cnt >= w.min_count;
+        const double hf = ok ? 2 * a.sz / a.cnt : kNaN;
+        s_[w.prefix + "n_particles"].push_back(a.cnt);
+        s_[w.prefix + "mass"].push_back(a.sm * scene_.width_scale);
+        s_[w.prefix + "h_f"].push_back(hf);
+        s_[w.prefix + "u_f"].push_back(ok ? a.su / a.cnt : kNaN);
+        s_[w.prefix + "u_mass"].push_back(ok ? a.smu / a.sm : kNaN);
+        s_[w.prefix + "phi_f"].push_back(ok ? a.sm / (flume::kDensity * hf * W * w.slab.length())
+                                            : kNaN);
+        if (k == 0) s_["alt/velocity=speed/m1/u_f"].push_back(ok ? a.speed / a.cnt : kNaN);
+    }
     // Fluxes per unit width through the M1 slab and the slab just past R1's slits:
     // momentum Σ m u|u| / Δl, kinetic energy Σ (½ m |v|²) u / Δl.
     s_["flux/momentum_in"].push_back(mom_in / m1_.length() / W);
@@ -157,7 +190,8 @@ void Probes::adopt(const Approach& a) {
             const std::string R = "force/R" + std::to_string(r + 1);
             for (const char* k : {"_total", "_static", "_dynamic"}) s_[R + k].assign(n, 0.0);
             for (const auto& sfx : species_suffix_) s_[R + sfx].assign(n, 0.0);
-            s_["runup/R" + std::to_string(r + 1)].assign(n, 0.0);
+            for (const RunupWindow& w : runup_windows_)
+                s_[w.prefix + "R" + std::to_string(r + 1)].assign(n, 0.0);
         }
         mean_.advance_to(a.t_branch);
         fine_.advance_to(a.t_branch);
@@ -242,14 +276,23 @@ void Probes::row(int r) {
     s_[R + "_dynamic"].push_back(dyn * scene_.width_scale);
     for (size_t k = 0; k < species_suffix_.size(); ++k)
         s_[R + species_suffix_[k]].push_back(by_species[k] * scene_.width_scale);
+    for (const RunupWindow& w : runup_windows_)
+        s_[w.prefix + "R" + std::to_string(r + 1)].push_back(runup(r, w));
+}
+
+// The run-up at row r in window w: the choice runup_percentile of the sphere tops z + r in the
+// slab x in [face - slab delta, face), 0 while it holds fewer than runup_min spheres.
+double Probes::runup(int r, const RunupWindow& w) {
+    const auto& P = sim_.particles();
+    const double vstat2 = static_speed_ * static_speed_;
     const double face = r == 0 ? flume::kR1X : flume::kR2X;
     tops_.clear();
     for (size_t i = 0; i < P.size(); ++i)
-        if (P.pos[i].x >= face - runup_slab_ * delta_ && P.pos[i].x < face)
+        if (P.pos[i].x >= face - w.slab * delta_ && P.pos[i].x < face &&
+            (!w.flowing || dot(P.vel[i], P.vel[i]) >= vstat2))
             tops_.push_back(P.pos[i].z + P.radius[i]);
     const bool pile = static_cast<int>(tops_.size()) >= runup_min_;
-    s_["runup/R" + std::to_string(r + 1)].push_back(pile ? percentile(tops_, runup_percentile_)
-                                                         : 0.0);
+    return pile ? percentile(tops_, runup_percentile_) : 0.0;
 }
 
 // The energy ledger (Figs. 2, 3).

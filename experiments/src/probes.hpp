@@ -53,6 +53,22 @@ class Probes {
     void row_loads(std::vector<double>& out, bool split) const;
     void energy();
 
+    // An M1 window and where its series go: the default M1 ("m1/"), and the windows of the
+    // recorded alternatives (alt/<choice>=<value>/m1/: M1 past R1, M1 of another delta).
+    struct M1Window {
+        std::string prefix;
+        flume::Slab slab;
+        int min_count;
+    };
+    // A run-up alternative: its series prefix, slab length (delta) and whether only the flowing
+    // spheres (faster than static_speed) count.
+    struct RunupWindow {
+        std::string prefix;
+        double slab;
+        bool flowing;
+    };
+    double runup(int r, const RunupWindow& w);
+
     const Case& c_;
     const FlumeScene& scene_;
     const engine::Simulation& sim_;
@@ -61,6 +77,8 @@ class Probes {
     int m1_min_, runup_min_;
     double runup_percentile_, runup_slab_, static_speed_;
     std::vector<std::string> species_suffix_;  // "_d8", "_d16" (bi)
+    std::vector<M1Window> m1_windows_;         // [0] is the default M1
+    std::vector<RunupWindow> runup_windows_;   // [0] is the default run-up
     metrics::Series s_;
     double ek_max_ = 0, max_closure_ = 0;
     // Scratch buffers reused by every sample (no allocation per sample once grown).

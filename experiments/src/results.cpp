@@ -25,9 +25,10 @@ void summarise(const Case& c, const Fidelity& f, RunRecord& r) {
     // The registry derives the smoothed row forces from the probes and reduces every metric
     // that applies to the case (experiments/metrics/registry_defs.cpp).
     for (auto& [k, v] : metrics::derived_series(c, r.series)) r.series[k] = std::move(v);
-    const metrics::MemoryCase view(c, r.series, r.attrs_num);
+    // The metric choices (choices.hpp) decide which recorded series the metrics read.
+    const ChosenView ch = chosen_view(f.choices, c, r.series, r.attrs_num);
+    const metrics::MemoryCase view(ch.c, ch.series, ch.attrs);
     r.summary = metrics::summarise(view);
-    (void)f;
 }
 
 std::string machine() {

@@ -198,3 +198,88 @@ TEST(Choices, StaticSpeedSplitsTheRowForce) {
     EXPECT_EQ(none[1], 0.0);
     EXPECT_NEAR(none[2], none[0], 1e-12 * none[0]);
 }
+
+namespace {
+
+// The t = 0 series of the column, its spheres moving at `v` (m/s) each, with these choices.
+metrics::Series column_sample(const std::vector<std::string>& choices, const engine::Vec3& v) {
+    const Case& c = find_case("mono-d10-a35-baffle");
+    const Fidelity f = smoke(choices);
+    FlumeScene scene = build_scene(c, f, column(), 1);
+    for (auto& u : scene.sim->particles_mut().vel) u = v;
+    scene.sim->invalidate();
+    Probes probes(c, f, scene);
+    probes.sample();
+    return probes.series();
+}
+
+}  // namespace
+
+// Every run records the metric choices' alternatives beside the defaults (choices.hpp): on the
+// column, upstream of R1, the downstream M1 is empty; the speed is |v| where u_f is v.x; the
+// flowing layer is the whole column while it moves and nothing while it rests.
+TEST(Choices, EveryRunRecordsTheMetricAlternatives) {
+    const auto moving = column_sample({"m1_min=10"}, {-0.6, 0.8, 0.0});
+    EXPECT_NEAR(moving.at("m1/u_f")[0], -0.6, 1e-12);
+    EXPECT_NEAR(moving.at("alt/velocity=speed/m1/u_f")[0], 1.0, 1e-12);  // |(-0.6, 0.8, 0)|
+    EXPECT_EQ(moving.at("alt/m1_side=downstream/m1/n_particles")[0], 0.0);
+    EXPECT_TRUE(std::isnan(moving.at("alt/m1_side=downstream/m1/h_f")[0]));
+    EXPECT_NEAR(moving.at("m1/h_f")[0], 0.163, 1e-12);
+    // 1 m/s is faster than static_speed (0.1): the flowing top is the deposit's, 0.145 m.
+    EXPECT_NEAR(moving.at("alt/runup_layer=flowing/runup/R1")[0], 0.145, 1e-12);
+    const auto resting = column_sample({"m1_min=10"}, {0.0, 0.0, 0.0});
+    EXPECT_NEAR(resting.at("runup/R1")[0], 0.145, 1e-12);
+    EXPECT_EQ(resting.at("alt/runup_layer=flowing/runup/R1")[0], 0.0);
+    // A monodisperse case records no delta alternative.
+    EXPECT_EQ(resting.count("alt/delta=number/m1/h_f"), 0u);
+}
+
+TEST(Choices, DeltaOfAMixtureByMassNumberOrCoarse) {
+    const Case& c = find_case("bi-psd3-a35-free");
+    // PSD3: 60 % 8 mm, 40 % 16 mm by mass. By number n_k ~ w_k / d_k^3: (0.6/512 × 8 +
+    // 0.4/4096 × 16) / (0.6/512 + 0.4/4096) = 112/13 mm.
+    EXPECT_NEAR(c.mean_diameter(), 0.0112, 1e-12);
+    EXPECT_NEAR(Choices::parse({"delta=number"}).metric_case(c).mean_diameter(), 0.112 / 13, 1e-12);
+    EXPECT_NEAR(Choices::parse({"delta=coarse"}).metric_case(c).mean_diameter(), 0.016, 1e-12);
+    EXPECT_NEAR(Choices{}.metric_case(c).mean_diameter(), 0.0112, 1e-12);
+    EXPECT_THROW(Choices::parse({"delta=median"}), UserError);
+    EXPECT_THROW(Choices::parse({"energy_at=empty"}), UserError);
+}
+
+// What the metrics read under a choice: the alternative's series in place of the default's, the
+// M1 entry it starts at, the front depth's window maximum; refused where nothing was recorded.
+TEST(Choices, TheChosenViewReadsTheAlternativeSeries) {
+    const Case& c = find_case("mono-d10-a35-free");
+    metrics::Series raw;
+    raw["m1/u_f"] = {1, 2};
+    raw["m1/h_f"] = {0.01, 0.02};
+    raw["alt/m1_side=downstream/m1/u_f"] = {3, 4};
+    raw["alt/m1_side=downstream/m1/h_f"] = {0.03, 0.04};
+    raw["alt/velocity=speed/m1/u_f"] = {5, 6};
+    const ChosenView def = chosen_view(Choices{}, c, raw, {});
+    EXPECT_EQ(def.series.at("m1/u_f"), (std::vector<double>{1, 2}));
+    EXPECT_NEAR(def.attrs.at("m1_entry_x"), flume::kR1X - 0.04, 1e-15);
+    const ChosenView down = chosen_view(Choices::parse({"m1_side=downstream"}), c, raw, {});
+    EXPECT_EQ(down.series.at("m1/u_f"), (std::vector<double>{3, 4}));
+    EXPECT_EQ(down.series.at("m1/h_f"), (std::vector<double>{0.03, 0.04}));
+    EXPECT_NEAR(down.attrs.at("m1_entry_x"), flume::kR1X + 0.03, 1e-15);
+    EXPECT_EQ(chosen_view(Choices::parse({"velocity=speed"}), c, raw, {}).series.at("m1/u_f"),
+              (std::vector<double>{5, 6}));
+    EXPECT_THROW(chosen_view(Choices::parse({"m1_side=downstream", "velocity=speed"}), c, raw, {}),
+                 UserError);
+    raw.erase("alt/velocity=speed/m1/u_f");
+    EXPECT_THROW(chosen_view(Choices::parse({"velocity=speed"}), c, raw, {}), UserError);
+
+    // The front reaches M1 (x >= x_R1 - 0.04) at sample 1 and is one M1 length past its far end
+    // (x >= x_R1 + 0.04) at sample 4: the window of sample 1 is samples 1-3, maximum 0.05.
+    const double r1 = flume::kR1X;
+    raw["m1/x_front"] = {r1 - 0.1, r1 - 0.03, r1, r1 + 0.03, r1 + 0.05, r1 + 0.2};
+    raw["m1/h_front"] = {0.01, 0.02, 0.05, 0.03, 0.09, 0.2};
+    const ChosenView w = chosen_view(Choices::parse({"hfro=window_max"}), c, raw, {});
+    EXPECT_EQ(w.series.at("m1/h_front")[1], 0.05);
+    const ChosenView d2 = chosen_view(Choices{}, c, raw, {});
+    const metrics::MemoryCase at_arrival(d2.c, d2.series, d2.attrs);
+    const metrics::MemoryCase at_max(w.c, w.series, w.attrs);
+    EXPECT_EQ(at_arrival.metric("h_f_fro"), 0.02);
+    EXPECT_EQ(at_max.metric("h_f_fro"), 0.05);
+}

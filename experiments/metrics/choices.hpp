@@ -8,6 +8,7 @@
 
 #include "catalog.hpp"
 #include "io/json.hpp"
+#include "registry.hpp"
 
 namespace bb::exp {
 
@@ -35,6 +36,29 @@ struct Choices {
     // between spheres ("frictionless", a denser block).
     std::string packing = "table1";
 
+    // Choices of how a metric reads the probes (CHOICES.md, second table). Every run records the
+    // series of each alternative (alt/...), so an alternative's effect is measured on the same
+    // run; a non-default value makes the run's summary read that alternative's series.
+    // M1 "immediately behind the baffle R1": "upstream" x in [x_R1 - 4 delta, x_R1), or
+    // "downstream" x in [x_R1 + 30 mm, x_R1 + 30 mm + 4 delta), past the row.
+    std::string m1_side = "upstream";
+    // The flow velocity u_i: "x", the downslope component, or "speed", |v|.
+    std::string velocity = "x";
+    // delta of a mixture: "mass" (mass-weighted mean), "number" (number-weighted mean) or
+    // "coarse" (the largest species); it sets M1's length, M1's one-layer count and the run-up
+    // slab. Monodisperse cases have one diameter whatever it says.
+    std::string delta = "mass";
+    // When h_f,fro is read: "arrival", as the front reaches M1, or "window_max", the largest
+    // front depth while the front crosses M1 and one M1 length past it.
+    std::string hfro = "arrival";
+    // The run-up's spheres: "deposit", every sphere in the slab, or "flowing", those moving
+    // faster than static_speed (the top of the flowing layer, not of a static heel).
+    std::string runup_layer = "deposit";
+    // When the energy fractions are read: "run_end", when the run stops (with spheres still on
+    // the flume). The paper's runs end when the flume is empty; that alternative needs runs to
+    // an empty flume and is not offered yet (the budget bounds its effect by the energy left).
+    std::string energy_at = "run_end";
+
     // Sets one choice from text; throws bb::UserError naming the choice and what it accepts.
     void set(const std::string& name, const std::string& value);
     // `name=value` items (the --choice option).
@@ -44,7 +68,23 @@ struct Choices {
     std::vector<std::string> non_default() const;
     // The M1 minimum count for a case on `periods` baffle periods.
     int m1_min_count(const Case& c, int periods) const;
+    // The case as the metrics read it under these choices: delta set as `delta` says.
+    Case metric_case(const Case& c) const;
 };
+
+// What the metrics of a run read under `ch` (summaries of a run, an alternative's effect in the
+// error budget): the case with delta as `ch.delta` says, the raw series with every non-default
+// metric choice's alternative (alt/<choice>=<value>/...) in place of the default series, and the
+// attributes with M1's entry x (m1_entry_x, where h_f,fro is read). Throws bb::UserError naming
+// the alternative when the run did not record it (another family, two alternatives of one
+// window at once, a results file older than the alternative).
+struct ChosenView {
+    Case c;
+    metrics::Series series;
+    std::map<std::string, double> attrs;
+};
+ChosenView chosen_view(const Choices& ch, const Case& c, const metrics::Series& raw,
+                       std::map<std::string, double> attrs);
 
 // The names, in the order to_json writes them.
 const std::vector<std::string>& choice_names();
