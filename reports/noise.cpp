@@ -301,6 +301,94 @@ std::vector<MetricBias> paired_bias(const ReplicaSource& base, const ReplicaSour
     return out;
 }
 
+Equivalence equivalence(const ReplicaSource& ref, const ReplicaSource& now,
+                        const std::vector<std::string>& cases, const Model& model) {
+    const std::vector<std::string> metrics = metrics_of({ref, now});
+    const SourceValues r = read_source(ref, cases, metrics);
+    const SourceValues n = read_source(now, cases, metrics);
+    Equivalence e;
+    std::vector<MetricBias> diffs;
+    for (const std::string variant : {"free", "baffle"})
+        for (const auto& metric : metrics) {
+            const MetricNoise* mn = model.find(variant, metric);
+            MetricBias mb;
+            mb.variant = variant, mb.metric = metric;
+            for (const auto& name : cases) {
+                if (variant_of(name) != variant) continue;
+                const auto ri = r.by_case.find(name), ni = n.by_case.find(name);
+                if (ri == r.by_case.end() || ni == n.by_case.end()) continue;
+                const auto rv = ri->second.find(metric), nv = ni->second.find(metric);
+                if (rv == ri->second.end() || nv == ni->second.end() || rv->second == 0) continue;
+                const double d = nv->second / rv->second - 1;
+                if (!mn) {
+                    ++e.unmodelled;
+                    continue;
+                }
+                const exp::Case& c = exp::find_case(name);
+                const double sigma = mn->sigma_for(c.mean_diameter(), c.slope_deg);
+                const double z = sigma > 0 ? d / (std::sqrt(2.0) * sigma) : (d == 0 ? 0 : INFINITY);
+                ++e.cells;
+                if (std::fabs(z) <= 2) {
+                    ++e.within;
+                } else {
+                    char b[160];
+                    std::snprintf(b, sizeof b, "%s %s %+.1f %% (z %+.2f)", name.c_str(),
+                                  metric.c_str(), 100 * d, z);
+                    e.outside.push_back(b);
+                }
+                mb.cases.push_back(name);
+                mb.differences.push_back(d);
+            }
+            if (mb.differences.size() >= 2) diffs.push_back(mb);
+        }
+    const double p = 0.9545;
+    e.expected = e.cells * p;
+    e.required = e.expected - 2 * std::sqrt(e.cells * p * (1 - p));
+    e.metrics = static_cast<int>(diffs.size());
+    e.level = e.metrics > 0 ? 1 - 0.05 / e.metrics : 0.95;
+    for (auto& mb : diffs) {
+        mb.mean = t_interval(mb.differences, e.level);
+        if (mb.mean && (mb.mean->low > 0 || mb.mean->high < 0))
+            e.shifted.push_back(mb.variant + " " + mb.metric);
+        e.shifts.push_back(mb);
+    }
+    return e;
+}
+
+std::string render_equivalence_text(const Equivalence& e, const std::string& ref_label,
+                                    const std::string& now_label) {
+    char b[512];
+    std::string t =
+        "# Equivalence of " + now_label + " with " + ref_label + " (experiments/noise/README.md)\n";
+    std::snprintf(b, sizeof b,
+                  "cells: %d of %d within |z| <= 2 (z = d / (sqrt 2 sigma)); expected %.1f, "
+                  "required >= %.1f; %d cell(s) of metrics without a noise model not judged\n",
+                  e.within, e.cells, e.expected, e.required, e.unmodelled);
+    t += b;
+    std::snprintf(b, sizeof b,
+                  "shift: %d metric(s) judged, intervals at the Bonferroni level %.4f; %zu "
+                  "shifted\n",
+                  e.metrics, e.level, e.shifted.size());
+    t += b;
+    t += std::string("verdict: ") + (e.pass() ? "equivalent" : "NOT equivalent") + "\n";
+    if (!e.shifted.empty()) {
+        t += "shifted as a whole:";
+        for (const auto& s : e.shifted) t += " " + s + ";";
+        t += "\n";
+    }
+    t += "\n## Per metric: mean of now / ref - 1 over the cases, with its interval\n";
+    for (const auto& m : e.shifts) {
+        if (!m.mean) continue;
+        std::snprintf(b, sizeof b, "%-7s %-28s n %2zu mean %+7.2f %% [%+7.2f, %+7.2f]\n",
+                      m.variant.c_str(), m.metric.c_str(), m.differences.size(), 100 * m.mean->mean,
+                      100 * m.mean->low, 100 * m.mean->high);
+        t += b;
+    }
+    t += "\n## Cells outside |z| <= 2\n";
+    for (const auto& o : e.outside) t += "  " + o + "\n";
+    return t;
+}
+
 std::string render_bias_text(const std::vector<MetricBias>& bias, const std::string& base_label,
                              const std::string& against_label) {
     std::string t = "# Fidelity bias: " + base_label + " / " + against_label +

@@ -105,6 +105,25 @@ std::vector<MetricBias> paired_bias(const ReplicaSource& base, const ReplicaSour
 std::string render_bias_text(const std::vector<MetricBias>& bias, const std::string& base_label,
                              const std::string& against_label);
 
+// The equivalence check of a bit-moving engine change (experiments/noise/README.md): per cell
+// z = d / (√2 σ) of `now` against `ref` (the same case and seed, another engine), the count
+// inside |z| <= 2 against its binomial expectation, and per metric the mean relative difference
+// with its t-interval at the Bonferroni level 1 - 0.05/m.
+struct Equivalence {
+    int cells = 0, within = 0, unmodelled = 0;
+    double expected = 0, required = 0;  // N·0.954 and N·0.954 − 2 binomial sd
+    int metrics = 0;                    // m, judged for a shift
+    double level = 0.95;                // the Bonferroni level of the shift intervals
+    std::vector<MetricBias> shifts;     // now / ref − 1 per metric, at `level`
+    std::vector<std::string> shifted;   // "variant metric" whose interval excludes 0
+    std::vector<std::string> outside;   // "case metric z" of the cells with |z| > 2
+    bool pass() const { return within >= required && shifted.empty(); }
+};
+Equivalence equivalence(const ReplicaSource& ref, const ReplicaSource& now,
+                        const std::vector<std::string>& cases, const Model& model);
+std::string render_equivalence_text(const Equivalence& e, const std::string& ref_label,
+                                    const std::string& now_label);
+
 json::Value to_json(const Model& m);
 Model from_json(const json::Value& v, const std::string& source_name);
 // Default file: experiments/noise/noise_model.json of the source tree; nullopt when absent.

@@ -4,12 +4,14 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "budget.hpp"
 #include "catalog.hpp"
 #include "cli/checks.hpp"
 #include "io/atomic_write.hpp"
@@ -75,7 +77,7 @@ void register_noise_command(CLI::App& app) {
     struct Opts {
         std::vector<std::string> replicas;
         std::string set = "noise", profile = "quick", out, verdicts, model, engine;
-        std::vector<std::string> bias;
+        std::vector<std::string> bias, equivalence;
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand(
@@ -100,12 +102,41 @@ void register_noise_command(CLI::App& app) {
                     "over the cases of --set both hold (e.g. quick=reports/reference/cases.csv "
                     "fast=DIR), printed per metric with its 95 % interval")
         ->expected(2);
+    cmd->add_option("--equivalence", o->equivalence,
+                    "REF=PATH NEW=PATH: the equivalence check of a bit-moving engine change "
+                    "(experiments/noise/README.md) over every case of the catalog both hold, e.g. "
+                    "reference=reports/reference/cases.csv new=DIR; exits non-zero when not "
+                    "equivalent")
+        ->expected(2);
     cmd->add_option("--verdicts", o->verdicts,
                     "a diff.json: print its table cells' noise verdicts per quantity instead");
     cmd->add_option(
         "--model", o->model,
         "with --verdicts: the noise model (default: experiments/noise/noise_model.json)");
     cmd->callback([o] {
+        if (!o->equivalence.empty()) {
+            std::vector<report::noise::ReplicaSource> two;
+            for (const auto& r : o->equivalence) {
+                const auto eq = r.find('=');
+                if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
+                    throw UserError("--equivalence '" + r + "': expected LABEL=PATH");
+                const std::string path = r.substr(eq + 1);
+                if (!std::filesystem::exists(path))
+                    throw UserError("--equivalence '" + r + "': no such file or folder '" + path +
+                                    "'");
+                two.push_back({path, r.substr(0, eq)});
+            }
+            const std::string mpath = o->model.empty() ? report::noise::default_path() : o->model;
+            if (!std::filesystem::exists(mpath)) throw UserError("no noise model '" + mpath + "'");
+            const auto model = report::noise::from_json(json::parse_file(mpath), mpath);
+            std::vector<std::string> names;
+            for (const auto& c : exp::all_cases()) names.push_back(c.name);
+            const auto e = report::noise::equivalence(two[0], two[1], names, model);
+            std::cout << report::noise::render_equivalence_text(e, two[0].label, two[1].label);
+            std::cout.flush();
+            if (!e.pass()) throw UserError("not equivalent (above)");
+            return;
+        }
         if (!o->bias.empty()) {
             std::vector<report::noise::ReplicaSource> two;
             std::vector<std::string> labels;
@@ -185,8 +216,86 @@ void register_noise_command(CLI::App& app) {
     });
 }
 
+// `bafflebench budget`: the error budget of the budget set (experiments/budget/README.md).
+void register_budget_command(CLI::App& app) {
+    struct Opts {
+        std::vector<std::string> replicas, bias;
+        std::string set = "budget", out, model;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* cmd = app.add_subcommand(
+        "budget",
+        "The error budget: per table cell of the budget set, our offset from the paper against "
+        "our noise, each recorded metric alternative's effect read from the same runs, the "
+        "fidelity's bias, and explained / partly explained / not explained "
+        "(experiments/budget/README.md; never runs a simulation)");
+    cmd->add_option("--replica", o->replicas,
+                    "LABEL=DIR, repeatable: a results folder holding every case of the set (one "
+                    "packing seed each, e.g. seed1=DIR1 seed2=DIR2)")
+        ->required();
+    cmd->add_option("--set", o->set, "the case set (catalog.json)")->capture_default_str();
+    cmd->add_option("--bias", o->bias,
+                    "BASE=PATH AGAINST=PATH: the fidelity bias as `noise --bias` measures it, over "
+                    "the set `bias` (e.g. quick=reports/reference/cases.csv fast=DIR)")
+        ->expected(2);
+    cmd->add_option("--model", o->model,
+                    "the noise model (default: experiments/noise/noise_model.json)");
+    cmd->add_option("--out", o->out, "folder for budget.txt and budget.json (default: print)");
+    cmd->callback([o] {
+        auto split = [](const std::string& r, const char* opt) {
+            const auto eq = r.find('=');
+            if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
+                throw UserError(std::string(opt) + " '" + r + "': expected LABEL=PATH");
+            const std::string path = r.substr(eq + 1);
+            if (!std::filesystem::exists(path))
+                throw UserError(std::string(opt) + " '" + r + "': no such file or folder '" + path +
+                                "'");
+            return std::make_pair(r.substr(0, eq), path);
+        };
+        std::vector<std::string> stems;
+        for (const auto& c : exp::case_set({o->set})) {
+            const std::string stem = c.name.substr(0, c.name.rfind('-'));
+            if (std::find(stems.begin(), stems.end(), stem) == stems.end()) stems.push_back(stem);
+        }
+        std::vector<report::budget::Summaries> reps;
+        std::vector<std::string> labels;
+        for (const auto& r : o->replicas) {
+            const auto [label, path] = split(r, "--replica");
+            reps.push_back(report::budget::read_replica(path, stems));
+            labels.push_back(label);
+        }
+        const std::string mpath = o->model.empty() ? report::noise::default_path() : o->model;
+        if (!std::filesystem::exists(mpath))
+            throw UserError("no noise model '" + mpath + "' (bafflebench noise --out writes one)");
+        const auto model = report::noise::from_json(json::parse_file(mpath), mpath);
+        report::budget::Bias bias;
+        if (!o->bias.empty()) {
+            const auto a = split(o->bias[0], "--bias"), b = split(o->bias[1], "--bias");
+            std::vector<std::string> names;
+            for (const auto& c : exp::case_set({"bias"})) names.push_back(c.name);
+            for (auto& m :
+                 report::noise::paired_bias({a.second, a.first}, {b.second, b.first}, names))
+                bias[m.metric] = m;
+        }
+        const auto budget =
+            report::budget::judge(reps, labels, stems, ref::reference_dir(), model, bias);
+        const std::string text = report::budget::render_text(budget);
+        if (o->out.empty()) {
+            std::cout << text;
+            return;
+        }
+        std::filesystem::create_directories(o->out);
+        const auto dir = std::filesystem::path(o->out);
+        json::write_file((dir / "budget.json").string(), report::budget::to_json(budget));
+        io::write_file_atomically((dir / "budget.txt").string(), text, "the error budget");
+        std::cout << text << "wrote " << (dir / "budget.json").string() << ", "
+                  << (dir / "budget.txt").string() << "\n";
+    });
+}
+
 void register_report_commands(CLI::App& app) {
     register_noise_command(app);
+    register_budget_command(app);
     auto opt = std::make_shared<report::Options>();
     auto* cmd = app.add_subcommand(
         "report",
