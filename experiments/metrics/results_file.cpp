@@ -121,11 +121,17 @@ void write_series(const h5::File& f, const Result& r) {
     const h5::Group ts = f.create_group("timeseries");
     std::vector<std::string> names;
     for (const auto& [k, v] : r.series) {
-        const auto slash = k.find('/');
-        if (slash == std::string::npos)
-            ts.write(k, v);
-        else
-            ts.create_group(k.substr(0, slash)).write(k.substr(slash + 1), v);
+        // A name's path ("m1/u_f", "alt/m1_side=downstream/m1/u_f") as nested groups.
+        std::vector<h5::Group> path;
+        path.reserve(4);
+        size_t start = 0, slash;
+        while ((slash = k.find('/', start)) != std::string::npos) {
+            h5::Group g =
+                (path.empty() ? ts : path.back()).create_group(k.substr(start, slash - start));
+            path.push_back(std::move(g));
+            start = slash + 1;
+        }
+        (path.empty() ? ts : path.back()).write(k.substr(start), v);
         names.push_back(k);
     }
     ts.attr("series", join(names));
