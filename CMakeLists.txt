@@ -13,6 +13,11 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(BB_NATIVE "Optimise for the building machine (-march=native)" ON)
 
 add_compile_options(-Wall -Wextra)
+# No FMA contraction, in every build: GCC fuses a * b + c into one rounding by default (even in
+# ISO C++ mode) wherever the target has the instruction and wherever the surrounding code lets
+# it, so the result bits would depend on the CPU (-march=native) and on the code around an
+# expression. With contraction off they are a function of the source and its operation order.
+add_compile_options(-ffp-contract=off)
 if(BB_NATIVE)
   add_compile_options(-march=native)
 endif()
