@@ -5,6 +5,12 @@
 # constants, the case catalog, the probe and metric registry and the typed results file.
 file(GLOB BB_METRICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp)
 add_library(bb_metrics ${BB_METRICS_SOURCES})
+# GCC 12 vectorises std::complex multiplication (Eigen's FFT, the force peaks' smoothing) into
+# vfmaddsub/vfmsubadd under -march=native in spite of -ffp-contract=off: 180 fused instructions,
+# the only ones left in the program, and a native build's smoothed peaks differed from a
+# non-native build's (scripts/portable_bits.sh). Not vectorised, it fuses nothing.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/metrics/smoothing.cpp PROPERTIES
+                            COMPILE_OPTIONS -fno-tree-vectorize)
 target_include_directories(bb_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/metrics)
 target_compile_definitions(bb_metrics PRIVATE BB_SOURCE_DIR="${BB_SOURCE_DIR}")
 target_link_libraries(bb_metrics PUBLIC bb_io bb_reftables Eigen3::Eigen)
