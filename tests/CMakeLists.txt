@@ -43,3 +43,10 @@ add_test(NAME slurm_integration COMMAND ${CMAKE_SOURCE_DIR}/scripts/slurm_integr
          $<TARGET_FILE:test_experiments>)
 set_tests_properties(slurm_integration PROPERTIES LABELS "unit;integration" TIMEOUT 300 RUN_SERIAL TRUE
                      SKIP_RETURN_CODE 77)
+
+# A second build of the same source without -march=native gives the native build's result files,
+# bit for bit (issue 27, rule 1): scripts/portable_bits.sh builds it in build/portable (the first
+# time a whole build of the program, so not in CI: labels heavy and portable; run it with
+# `ctest -L portable`).
+add_test(NAME portable_bits COMMAND ${CMAKE_SOURCE_DIR}/scripts/portable_bits.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(portable_bits PROPERTIES LABELS "heavy;portable" TIMEOUT 5400 RUN_SERIAL TRUE)
