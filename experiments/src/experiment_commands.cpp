@@ -106,6 +106,10 @@ void add_run(CLI::App& app) {
     run->add_option("--save-state-at", ro->state_at,
                     "simulated time of --save-state (s; default 0: the first sample)")
         ->check(CLI::NonNegativeNumber);
+    run->add_flag("--rest-census", ro->rest_census,
+                  "print, at the end, the share of particle-steps spent on spheres at rest, per "
+                  "phase and flume region (and in the packing's settling when it is prepared): "
+                  "a measurement that changes no result");
     auto max_hours = std::make_shared<double>(kDefaultMaxHours);
     run->add_option("--max-hours", *max_hours,
                     "refuse a run estimated to take longer (hours; default 720, 30 days)")

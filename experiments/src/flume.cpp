@@ -13,6 +13,7 @@
 #include "io/h5.hpp"
 #include "io/overlaps.hpp"
 #include "process.hpp"
+#include "rest_census.hpp"
 
 namespace bb::exp {
 
@@ -54,7 +55,8 @@ namespace {
 // Bump when the preparation procedure changes: old cache files then no longer match.
 constexpr int kPrepVersion = 3;
 
-Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose) {
+Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose,
+                     RestCensus* census) {
     int mp, mf, mb;
     // The packing choice "frictionless" settles without sphere-sphere friction: a denser block.
     engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb, true,
@@ -111,6 +113,7 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
     const bool tty = isatty(fileno(stdout));
     while (sim.time() < f.settle_max_time) {
         sim.step(chunk);
+        if (census) census->observe(sim, "packing: settling", chunk);
         const double ek = sim.kinetic_energy();
         double m = 0;
         for (double mm : sim.particles().mass) m += mm;
@@ -355,7 +358,7 @@ bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& 
 }
 
 Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
-                        bool verbose) {
+                        bool verbose, RestCensus* census) {
     const std::string path = packing_path(c, f, cache_dir);
     auto loaded = [&](const Packing& p) {
         if (verbose)
@@ -383,7 +386,7 @@ Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cac
     }
     if (verbose && why != "does not exist")
         std::printf("packing cache %s %s: rebuilding it\n", path.c_str(), why.c_str());
-    p = make_packing(c, f, threads, verbose);
+    p = make_packing(c, f, threads, verbose, census);
     p.key = packing_key(c, f);
     if (const std::string bad = packing_problem(p, c, f); !bad.empty())
         throw UserError(c.name + ": the packing just prepared is not a valid start (" + bad +

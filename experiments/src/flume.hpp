@@ -11,6 +11,8 @@
 
 namespace bb::exp {
 
+class RestCensus;
+
 // Table 1 materials, every Young's modulus multiplied by `young_factor` (< 1 softens) but not
 // below `floor` when softened: uniform scaling would make the 1 GPa barrier 50x softer than
 // the particles and its contacts overlap far beyond Hertz's range.
@@ -54,8 +56,10 @@ std::string packing_path(const Case& c, const Fidelity& f, const std::string& ca
 // saying why. One process at a time prepares a cache file (a lock, <file>.lock): a second one
 // waits for it and then loads what it wrote. A cache file of an older version without a checksum
 // is used if its spheres are valid, and gets one.
+// With `census`, a packing prepared here (not one loaded from the cache) is booked in it as the
+// phase "packing: settling" (rest_census.hpp; the census changes nothing).
 Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
-                        bool verbose);
+                        bool verbose, RestCensus* census = nullptr);
 
 // The cache file format: datasets position (N x 3), radius, species; attributes key, height,
 // settle_time, checksum (FNV-1a of the three datasets' bytes and the key, 16 hex digits),

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <numeric>
 
 #include "approach.hpp"
@@ -20,6 +21,7 @@
 #include "hash.hpp"
 #include "io/error.hpp"
 #include "probes.hpp"
+#include "rest_census.hpp"
 #include "resume.hpp"
 #include "scene.hpp"
 #include "tradeoff.hpp"
@@ -293,7 +295,8 @@ EndCriterion::Sample end_sample(const FlumeScene& scene, const Probes& probes) {
 // end criterion (end_criterion.hpp). Returns why it stopped.
 std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fidelity& f,
                       const RunOptions& opt, long long every, Progress& progress, RunRecord& rec,
-                      Sharing& share, Checkpoints& ck, const RunCheckpoint* resumed) {
+                      Sharing& share, Checkpoints& ck, const RunCheckpoint* resumed,
+                      RestCensus* census) {
     engine::Simulation& sim = *scene.sim;
     const double dt = sim.dt();
     EndCriterion end(c.baffles(), scene.ledger, scene.e0);
@@ -312,6 +315,7 @@ std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fi
     if (snap_every) take_snapshot(sim, rec);
     long long steps_done = 0;
     bool state_saved = false;
+    bool front_at_r1 = false;  // the rest census's phase
     while (sim.time() < f.max_time - 0.5 * dt) {
         // One step at a time (as fast as step(every)): the row forces are accumulated into
         // their interval means after every step.
@@ -320,6 +324,13 @@ std::string time_loop(const Case& c, FlumeScene& scene, Probes& probes, const Fi
             if (c.baffles()) probes.after_step();
         }
         steps_done += every;
+        if (census) {
+            // The phase of the steps just done: the front (front_reach) has reached R1's face
+            // at a sample before this one, or not.
+            census->observe(sim, front_at_r1 ? "after the front at R1" : "before the front at R1",
+                            every);
+            front_at_r1 = front_at_r1 || front_reach(sim) >= flume::kR1X;
+        }
         scene.release_gate();
         probes.sample();
         if (snap_every && steps_done % snap_every < every) take_snapshot(sim, rec);
@@ -488,7 +499,9 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     // refused instead of racing on the file (the lock goes with the process, however it ends).
     const RunLock lock(result_path(opt.out_dir, c.name));
     const auto wall0 = std::chrono::steady_clock::now();
-    const Packing pk = settled_packing(c, f, opt.cache_dir, opt.threads, opt.verbose);
+    // The rest census (off by default) reads the state and changes nothing.
+    const auto census = opt.rest_census ? std::make_unique<RestCensus>() : nullptr;
+    const Packing pk = settled_packing(c, f, opt.cache_dir, opt.threads, opt.verbose, census.get());
     // Preparing a packing is paid once per size distribution and fidelity (it is cached): the
     // run's own cost is wall_time - packing_time.
     const double packing_time = seconds_since(wall0);
@@ -535,12 +548,13 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     if (from) progress.set_steps_before(from->particle_steps);
     RunRecord rec;
     const std::string end_reason = time_loop(c, scene, probes, f, opt, every, progress, rec, share,
-                                             ck, resumed ? &*resumed : nullptr);
+                                             ck, resumed ? &*resumed : nullptr, census.get());
     if (end_reason == kHalted) return {};
     const double wall = seconds_since(share.wall0);
     if (opt.verbose)
         std::printf("%s%s: %s at t = %.3f s after %s\n", progress.tty() ? "\n" : "", c.name.c_str(),
                     end_reason.c_str(), scene.sim->time(), fmt_time(wall).c_str());
+    if (census) census->print(stdout);
 
     probes.finish();
     rec.series = std::move(probes.series());

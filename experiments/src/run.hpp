@@ -43,6 +43,9 @@ struct RunOptions {
     // sample at or after state_at (s), for `bafflebench bench --state`; the run goes on.
     std::string state_file;
     double state_at = 0;
+    // Print the rest census (rest_census.hpp) of the packing preparation and of the run at its
+    // end (--rest-census). It reads the state and changes no result.
+    bool rest_census = false;
 };
 
 // Everything a run measured, before it is written.

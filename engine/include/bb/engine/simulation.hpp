@@ -144,6 +144,14 @@ class Simulation {
     const RunStats& stats() const { return stats_; }
     RunStats& stats_mut() { return stats_; }
 
+    // The rest level of every particle slot after the last step (a read-only census for
+    // measuring how much of a run is at rest; it changes nothing): the largest of |v| and
+    // |ω| R over the particle and every particle it touches (overlap > 0 at the current
+    // positions), +inf when it touches a moving wall. A sphere whose level is below a speed v
+    // is at rest with all of its contacts static up to v. Before the first step (no pair list
+    // yet) only the particle's own |v| and |ω| R count.
+    void rest_levels(std::vector<double>& out) const;
+
     double kinetic_energy() const;    // translational + rotational
     double potential_energy() const;  // Σ m (−g)·(x − datum)
     double min_rayleigh_time() const;
