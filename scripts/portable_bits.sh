@@ -11,9 +11,11 @@
 #   1. the scene engine/scenes/block_on_incline.json (a small flow on a periodic flume with an
 #      outlet; 50,000 steps): the SHA-256 of every dataset's raw bytes (h5dump -b), attributes
 #      left out;
-#   2. `run mono-d10-a35-baffle --fidelity smoke` from an empty cache (the packing settled, then
-#      the flow into the rows): the SHA-256 of the settled packing's position and radius
-#      datasets, and the results file's `checksum` (FNV-1a over every /timeseries dataset and
+#   2. `run mono-d10-a35-baffle --fidelity smoke --skin 0.4` from an empty cache (the packing
+#      settled, then the flow into the rows; quick's skin of 0.4 d, with which the neighbour
+#      build's candidate runs are long enough for its AVX-512 pair filter, which the portable
+#      build has not): the SHA-256 of the settled packing's position and radius datasets, and
+#      the results file's `checksum` (FNV-1a over every /timeseries dataset and
 #      every /summary value, RESULTS_FORMAT.md). Its wall times and dates differ by nature.
 # First, statically: the native program holds no fused multiply-add instruction (objdump -d; x86
 # vfmadd/vfmsub/vfnmadd/vfnmsub in every form), which -ffp-contract=off alone does not ensure
@@ -82,8 +84,8 @@ run_both() {  # LABEL: runs job_LABEL with each program into $WORK/{native,porta
 
 job_scene() { "$1" scene "$SRC/engine/scenes/block_on_incline.json" --out "$2/out.h5" --threads 1; }
 job_run() {
-  "$1" run mono-d10-a35-baffle --fidelity smoke --threads 1 --out "$2/results" --cache "$2/cache" \
-    --no-shared-approach
+  "$1" run mono-d10-a35-baffle --fidelity smoke --skin 0.4 --threads 1 --out "$2/results" \
+    --cache "$2/cache" --no-shared-approach
 }
 
 run_both scene
@@ -107,10 +109,10 @@ for side in native portable; do
 done
 [ "$(wc -l <"$WORK/native/run.sha")" -ge 3 ] || fail "the smoke run wrote no packing or checksum"
 if diff "$WORK/native/run.sha" "$WORK/portable/run.sha" >"$WORK/run.diff"; then
-  echo "run mono-d10-a35-baffle (smoke): packing datasets and results checksum equal" \
+  echo "run mono-d10-a35-baffle (smoke, skin 0.4 d): packing datasets and results checksum equal" \
     "($(tail -n 1 "$WORK/native/run.sha"))"
 else
-  echo "run mono-d10-a35-baffle (smoke): differs (native < > portable):"
+  echo "run mono-d10-a35-baffle (smoke, skin 0.4 d): differs (native < > portable):"
   cat "$WORK/run.diff"
   status=1
 fi

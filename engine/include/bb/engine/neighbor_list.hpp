@@ -8,11 +8,30 @@
 #include <cstdint>
 #include <utility>
 #include <vector>
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#define BB_SIMD_PAIR_FILTER 1
+#endif
 
 #include "bb/engine/boundaries.hpp"
 #include "bb/engine/vec3.hpp"
 
 namespace bb::engine {
+
+// The pair filter of CellGrid::for_rows tests eight candidates at once where the build targets
+// AVX-512 (-march=native on a CPU that has it): the same operations in the same order as the
+// scalar test, so the same pairs, bit for bit (tests/engine/test_simd_pair_filter.cpp). Tests
+// switch it off to compare; it is on otherwise (and absent without AVX-512).
+inline bool& simd_pair_filter() {
+    static bool on = true;
+    return on;
+}
+inline constexpr bool kHasSimdPairFilter =
+#ifdef BB_SIMD_PAIR_FILTER
+    true;
+#else
+    false;
+#endif
 
 // The cell grid of one build. Cells are at least the largest pair cutoff 2 R_max + skin wide
 // (wider when there would be more than 4 N + 1024 of them: sparse, spread-out scenes); in a
@@ -149,8 +168,55 @@ void CellGrid::for_rows(size_t a, size_t b, const Vec3* pos, const double* rad, 
                 static_cast<size_t>(std::max<int64_t>(st.end[k] - std::max(st.begin[k], first), 0));
         if (cnt + bound > out.size()) out.resize(std::max(2 * out.size(), cnt + bound));
         int32_t* o = out.data();
+#ifdef BB_SIMD_PAIR_FILTER
+        const bool simd = simd_pair_filter();
+#endif
         for (int k = 0; k < st.runs; ++k) {
-            for (int64_t j = std::max(st.begin[k], first); j < st.end[k]; ++j) {
+            int64_t j = std::max(st.begin[k], first);
+#ifdef BB_SIMD_PAIR_FILTER
+            // Eight candidates at a time: d = x_i − x_j (the periodic image as below), cut =
+            // (R_i + R_j) + skin, kept when (d_x² + d_y²) + d_z² < cut², each operation rounded
+            // as in the scalar loop (no fusing: -ffp-contract=off), the kept slots stored in
+            // order.
+            if (simd && st.end[k] - j >= 8) {
+                const __m512i idx = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 18, 21);
+                const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+                // Masked forms with every lane on: the plain gather and round leave their
+                // source undefined, which GCC 12 reports as maybe uninitialised.
+                const __mmask8 all = 0xFF;
+                const __m512d z = _mm512_setzero_pd();
+                const __m512d px = _mm512_set1_pd(xi.x), py = _mm512_set1_pd(xi.y),
+                              pz = _mm512_set1_pd(xi.z), pr = _mm512_set1_pd(ri),
+                              ps = _mm512_set1_pd(skin), pL = _mm512_set1_pd(L_),
+                              pinv = _mm512_set1_pd(invL_);
+                for (; st.end[k] - j >= 8; j += 8) {
+                    const double* b = &pos[j].x;
+                    const __m512d dx =
+                        _mm512_sub_pd(px, _mm512_mask_i64gather_pd(z, all, idx, b, 8));
+                    __m512d dy = _mm512_sub_pd(py, _mm512_mask_i64gather_pd(z, all, idx, b + 1, 8));
+                    const __m512d dz =
+                        _mm512_sub_pd(pz, _mm512_mask_i64gather_pd(z, all, idx, b + 2, 8));
+                    if (periodic_) {
+                        const __m512d img = _mm512_maskz_roundscale_pd(
+                            all, _mm512_mul_pd(dy, pinv),
+                            _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+                        dy = _mm512_sub_pd(dy, _mm512_mul_pd(pL, img));
+                    }
+                    const __m512d cut =
+                        _mm512_add_pd(_mm512_add_pd(pr, _mm512_loadu_pd(rad + j)), ps);
+                    const __m512d dd =
+                        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                      _mm512_mul_pd(dz, dz));
+                    const __mmask8 keep =
+                        _mm512_cmp_pd_mask(dd, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
+                    _mm256_mask_compressstoreu_epi32(
+                        o + cnt, keep,
+                        _mm256_add_epi32(_mm256_set1_epi32(static_cast<int32_t>(j)), lane));
+                    cnt += static_cast<size_t>(__builtin_popcount(keep));
+                }
+            }
+#endif
+            for (; j < st.end[k]; ++j) {
                 Vec3 d = xi - pos[j];
                 if (periodic_) d.y -= L_ * std::nearbyint(d.y * invL_);
                 const double cut = ri + rad[j] + skin;
