@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "bb/engine/physics_version.hpp"
 #include "catalog.hpp"
 #include "fidelity.hpp"
 #include "hash.hpp"
@@ -18,6 +19,7 @@
 #include "registry.hpp"
 #include "results_file.hpp"
 #include "run.hpp"
+#include "scene.hpp"
 
 namespace bb::exp {
 namespace fs = std::filesystem;
@@ -53,6 +55,30 @@ std::string probes_key(const Fidelity& f) {
     const std::string k = parameter_key(all_cases().front(), f);
     const size_t sp = k.find(' ');
     return sp == std::string::npos ? k : k.substr(sp + 1);
+}
+
+// The profile as a result records it (without measured_error, which is documentation).
+std::string profile_text(const Fidelity& f) {
+    json::Value j = f.to_json();
+    j.object_mut().erase("measured_error");
+    return json::dump(j, -1);
+}
+
+// Each dependency of a reference with what its change means; the keys pending.json may declare.
+const std::vector<std::pair<std::string, std::string>>& dependency_reasons() {
+    static const std::vector<std::pair<std::string, std::string>> what = {
+        {"probes_key", "the probes, the profile or a choice's default changed"},
+        {"definitions", "a metric's definition (registry) changed"},
+        {"tables", "a published table, a tolerance or a claim (reference_tables/) changed"},
+        {"scene",
+         "what builds the scene changed (scene version, flume constants, width scaling, "
+         "baffle layout, materials: experiments/src/scene.cpp)"},
+        {"profile", "the fidelity profile (experiments/fidelity.json) changed"},
+        {"engine_physics",
+         "the engine's physics version (contact law or integrator, "
+         "bb/engine/physics_version.hpp) changed"},
+    };
+    return what;
 }
 
 // The case metrics a table cell or a claim reads: the CSV's columns.
@@ -139,12 +165,18 @@ CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::strin
 }  // namespace
 
 json::Value reference_dependencies(const std::string& fidelity, const std::string& reference_dir) {
-    const Fidelity f = load_fidelity(fidelity);
+    return reference_dependencies(load_fidelity(fidelity), reference_dir);
+}
+
+json::Value reference_dependencies(const Fidelity& f, const std::string& reference_dir) {
     return json::Object{
-        {"fidelity", fidelity},
+        {"fidelity", f.name},
         {"probes_key", probes_key(f)},
         {"definitions", hash_hex(json::dump(metrics::registry_json(reference_dir), -1))},
         {"tables", tables_hash(reference_dir)},
+        {"scene", hash_hex(json::dump(scene_parameters(f), -1))},
+        {"profile", hash_hex(profile_text(f))},
+        {"engine_physics", std::to_string(engine::kPhysicsVersion)},
     };
 }
 
@@ -162,13 +194,8 @@ std::vector<std::string> reference_staleness(const std::string& dir,
         return {stamp.string() + " has no depends_on.fidelity"};
     const json::Value& was = s.at("depends_on");
     const json::Value now = reference_dependencies(was.at("fidelity").string(), reference_dir);
-    static const std::vector<std::pair<std::string, std::string>> what = {
-        {"probes_key", "the probes, the profile or a choice's default changed"},
-        {"definitions", "a metric's definition (registry) changed"},
-        {"tables", "a published table, a tolerance or a claim (reference_tables/) changed"},
-    };
     std::vector<std::string> out;
-    for (const auto& [k, why] : what)
+    for (const auto& [k, why] : dependency_reasons())
         if (!was.has(k) || !was.at(k).is_string() || was.at(k).string() != now.at(k).string())
             out.push_back(k + ": " + why);
     for (const char* file : {"report.md", "diff.json", "cases.csv"})
@@ -188,11 +215,13 @@ std::map<std::string, std::string> reference_pending(const std::string& dir) {
     }
     if (!v.is_object() || !v.has("stale") || !v.at("stale").is_object())
         throw UserError(p.string() + " has no object \"stale\" (dependency -> why it changed)");
+    std::string known;
+    for (const auto& [k, why] : dependency_reasons()) known += (known.empty() ? "" : ", ") + k;
     for (const auto& [k, why] : v.at("stale").object()) {
-        if (k != "probes_key" && k != "definitions" && k != "tables")
-            throw UserError(p.string() + ": \"" + k +
-                            "\" is not a dependency of a reference (probes_key, definitions, "
-                            "tables)");
+        const auto& deps = dependency_reasons();
+        if (std::none_of(deps.begin(), deps.end(), [&](const auto& d) { return d.first == k; }))
+            throw UserError(p.string() + ": \"" + k + "\" is not a dependency of a reference (" +
+                            known + ")");
         if (!why.is_string() || why.string().empty())
             throw UserError(p.string() + ": \"" + k + "\" needs the reason it changed");
         out[k] = why.string();

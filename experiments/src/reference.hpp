@@ -9,14 +9,19 @@
 #include <string>
 #include <vector>
 
+#include "fidelity.hpp"
 #include "io/json.hpp"
 
 namespace bb::exp {
 
 // What a reference made now at `fidelity` would depend on: fidelity, probes_key (the parameter
 // key every case's result carries, without the case name), definitions (hash of the registry),
-// tables (hash of reference_tables/*.csv).
+// tables (hash of reference_tables/*.csv), scene (hash of scene_parameters: what builds the
+// flume scene), profile (hash of the profile as results record it) and engine_physics (the
+// engine's kPhysicsVersion).
 json::Value reference_dependencies(const std::string& fidelity, const std::string& reference_dir);
+// The same for a profile as given (a test changes one of its fields).
+json::Value reference_dependencies(const Fidelity& f, const std::string& reference_dir);
 
 // The ways the reference in `dir` is stale against the code and tables of now, one line each
 // (empty: current). A missing or unreadable stamp.json is one such line.
@@ -24,7 +29,8 @@ std::vector<std::string> reference_staleness(const std::string& dir,
                                              const std::string& reference_dir);
 
 // A reference whose rerun is planned but not made yet: `pending.json` in its folder names, per
-// dependency that is allowed to be stale (probes_key, definitions, tables), why it changed.
+// dependency that is allowed to be stale (any key of reference_dependencies but fidelity), why it
+// changed.
 // Empty when the folder has no pending.json; a pending.json that is not such an object, or
 // names another dependency, is a bb::UserError.
 std::map<std::string, std::string> reference_pending(const std::string& dir);

@@ -7,6 +7,10 @@
 namespace bb::exp {
 
 namespace {
+// Bump when build_scene changes what it builds (walls, rows, gate, gravity, outlet, datum, the
+// width scaling): a committed reference made with the old scene then reads as stale.
+constexpr int kSceneVersion = 1;
+
 engine::SimulationConfig scene_config(const Case& c, const Fidelity& f, int threads, double W) {
     engine::SimulationConfig cfg;
     cfg.dt = f.time_step();
@@ -47,10 +51,52 @@ std::array<std::vector<int>, 2> add_rows(engine::Simulation& sim, const Fidelity
 }
 }  // namespace
 
+double width_scale(const Fidelity& f) { return flume::kPaperWidth / f.width(); }
+
+namespace {
+engine::MaterialTable scene_materials(const Fidelity& f, int& mp, int& mf, int& mb) {
+    return table1_materials(f.young_factor(), f.young_floor, mp, mf, mb,
+                            f.choices.rolling == "type A", true);
+}
+}  // namespace
+
+json::Value scene_parameters(const Fidelity& f) {
+    int mp, mf, mb;
+    const engine::MaterialTable mt = scene_materials(f, mp, mf, mb);
+    json::Array materials, pairs, rows;
+    for (int i = 0; i < mt.size(); ++i) {
+        const engine::Material& m = mt.material(i);
+        materials.push_back(json::Object{
+            {"name", m.name}, {"density", m.density}, {"young", m.young}, {"poisson", m.poisson}});
+        for (int j = i; j < mt.size(); ++j)
+            if (mt.pair_set(i, j)) {
+                const engine::PairConstants& p = mt.pair(i, j);
+                pairs.push_back(json::Array{i, j, p.restitution, p.friction, p.rolling_friction});
+            }
+    }
+    for (int row = 1; row <= 2; ++row) {
+        json::Array y;
+        for (double c : baffle_centres(row, f.periods, f.choices.r2_layout == "aligned"))
+            y.push_back(c);
+        rows.push_back(y);
+    }
+    return json::Object{
+        {"scene_version", kSceneVersion},
+        {"flume", json::Array{flume::kGateX, flume::kR1X, flume::kR2X, flume::kBaffleSize,
+                              flume::kSlit, flume::kPeriod, flume::kBaffleHeight, flume::kEndX,
+                              flume::kPaperWidth, flume::kPaperMass, flume::kDensity}},
+        {"gravity", paper::kGravity},
+        {"width", f.width()},
+        {"width_scale", width_scale(f)},
+        {"baffle_centres", rows},
+        {"materials", materials},
+        {"pairs", pairs},
+    };
+}
+
 FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int threads) {
     int mp, mf, mb;
-    engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb,
-                                                f.choices.rolling == "type A", true);
+    engine::MaterialTable mt = scene_materials(f, mp, mf, mb);
     FlumeScene s;
     s.width = f.width();
     const engine::SimulationConfig cfg = scene_config(c, f, threads, s.width);
@@ -74,7 +120,7 @@ FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int 
     for (size_t i = 0; i < pk.pos.size(); ++i)
         sim.add_particle(pk.pos[i], pk.radius[i], mp, pk.species[i]);
     s.dt_over_rayleigh = sim.dt_over_rayleigh();
-    s.width_scale = flume::kPaperWidth / s.width;
+    s.width_scale = width_scale(f);
     s.e0 = sim.potential_energy() + sim.kinetic_energy();
     return s;
 }

@@ -10,6 +10,7 @@
 #include "catalog.hpp"
 #include "fidelity.hpp"
 #include "flume.hpp"
+#include "io/json.hpp"
 
 namespace bb::exp {
 
@@ -31,6 +32,16 @@ struct FlumeScene {
     // Removes the lifted gate once it has cleared the block; true when it did.
     bool release_gate();
 };
+
+// W_F / W: the factor a scene of `f`'s width multiplies its row forces and masses by, to report
+// them per the paper's 0.3 m (build_scene's FlumeScene::width_scale).
+double width_scale(const Fidelity& f);
+
+// Everything build_scene takes from outside the case and the packing, for the reference's stamp:
+// the scene's version (bumped when build_scene changes what it builds), the flume's constants,
+// the simulated width and its width_scale, the baffle centres of both rows, the materials of
+// Table 1 at `f`'s stiffness and the gravity.
+json::Value scene_parameters(const Fidelity& f);
 
 // Side walls gone, y periodic, gravity turned to θ (the flume is not rotated), outlet at x = 4 m,
 // energy datum at the distal end (Eq. 3). The gate is gone at t = 0, or (gate_speed > 0) a 20 mm

@@ -8,6 +8,7 @@
 #include <iterator>
 #include <regex>
 
+#include "bb/engine/physics_version.hpp"
 #include "catalog.hpp"
 #include "fidelity.hpp"
 #include "io/error.hpp"
@@ -15,6 +16,7 @@
 #include "reference.hpp"
 #include "reference_tables.hpp"
 #include "run.hpp"
+#include "scene.hpp"
 #include "scratch.hpp"
 
 using namespace bb;
@@ -247,4 +249,62 @@ TEST(Reference, EveryLinkOfTheCommittedReportIsCommitted) {
         if (target.rfind("http", 0) == 0 || target[0] == '#') continue;
         EXPECT_TRUE(fs::exists(dir / target)) << "report.md links " << target;
     }
+}
+
+// What makes a number is in the stamp: another scene, profile or engine physics than the stamp's
+// is a staleness line of its own, and pending.json may declare each.
+TEST(Reference, AnotherSceneProfileOrEnginePhysicsIsStale) {
+    const Stamped s = stamped("ref_scene");
+    const fs::path stamp = s.ref / "stamp.json";
+    const json::Value fresh = json::parse_file(stamp.string());
+    for (const char* k : {"scene", "profile", "engine_physics"}) {
+        json::Value st = fresh;
+        st.object_mut()["depends_on"].object_mut()[k] = "another";
+        json::write_file(stamp.string(), st);
+        const auto stale = exp::reference_staleness(s.ref.string(), s.tables.string());
+        ASSERT_EQ(stale.size(), 1u) << k;
+        EXPECT_EQ(stale[0].rfind(std::string(k) + ":", 0), 0u) << stale[0];
+        std::ofstream(s.ref / "pending.json")
+            << "{\"stale\": {\"" << k << "\": \"a planned rerun\"}}";
+        EXPECT_TRUE(exp::undeclared_staleness(s.ref.string(), s.tables.string()).empty()) << k;
+        fs::remove(s.ref / "pending.json");
+    }
+    // A stamp made before these fields existed is stale in each.
+    json::Value old = fresh;
+    for (const char* k : {"scene", "profile", "engine_physics"})
+        old.object_mut()["depends_on"].object_mut().erase(k);
+    json::write_file(stamp.string(), old);
+    EXPECT_EQ(exp::reference_staleness(s.ref.string(), s.tables.string()).size(), 3u);
+}
+
+// The stamp's scene and profile follow what build_scene and the profile are made of: the width
+// scaling (by hand: quick simulates one 0.1 m period of the paper's 0.3 m flume, so 3), the
+// width, the baffle layout and the stiffness; the engine's physics version is the engine's.
+TEST(Reference, TheStampFollowsTheSceneTheProfileAndThePhysics) {
+    const exp::Fidelity q = exp::load_fidelity("quick");
+    const json::Value scene = exp::scene_parameters(q);
+    EXPECT_NEAR(scene.at("width_scale").number(), 0.3 / 0.1, 1e-15);
+    EXPECT_NEAR(scene.at("width").number(), 0.1, 1e-15);
+    const json::Value base = exp::reference_dependencies(q, ref::reference_dir());
+    auto differs = [&](const exp::Fidelity& f, const char* k) {
+        return exp::reference_dependencies(f, ref::reference_dir()).at(k).string() !=
+               base.at(k).string();
+    };
+    exp::Fidelity wide = q;  // three periods: width 0.3 m, width_scale 1
+    wide.periods = 3;
+    EXPECT_NEAR(exp::scene_parameters(wide).at("width_scale").number(), 1.0, 1e-15);
+    EXPECT_TRUE(differs(wide, "scene"));
+    EXPECT_TRUE(differs(wide, "profile"));
+    exp::Fidelity aligned = q;  // a choice of the scene, not of the profile
+    aligned.choices.r2_layout = "aligned";
+    EXPECT_TRUE(differs(aligned, "scene"));
+    EXPECT_FALSE(differs(aligned, "profile"));
+    exp::Fidelity soft = q;  // another floor of the softened moduli: other materials
+    soft.young_floor = 1e7;
+    EXPECT_TRUE(differs(soft, "scene"));
+    exp::Fidelity later = q;  // a profile field the scene does not read
+    later.max_time = 4;
+    EXPECT_FALSE(differs(later, "scene"));
+    EXPECT_TRUE(differs(later, "profile"));
+    EXPECT_EQ(base.at("engine_physics").string(), std::to_string(engine::kPhysicsVersion));
 }
