@@ -1035,6 +1035,8 @@ std::string claim_metric_alias(const std::string& metric) {
     return it == a.end() ? metric : it->second;
 }
 
+bool is_run_condition(const std::string& metric) { return metric == "case_count"; }
+
 std::optional<ClaimEval> special_claim_metric(const ClaimInput& in) {
     const auto it = evaluators().find(in.metric);
     if (it == evaluators().end() || (trend_only(in.metric) && in.comparison != "trend"))

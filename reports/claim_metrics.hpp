@@ -56,6 +56,10 @@ std::optional<ClaimEval> special_claim_metric(const ClaimInput& in);
 // and for `trend` `<y> vs <x>` (Kendall tau, in `shown`; the caller judges it).
 ClaimEval generic_claim_metric(const ClaimInput& in);
 
+// Whether `metric` says what was run rather than what the runs found (case_count): its row goes
+// to kRunConditionGroup, never counted with the claims.
+bool is_run_condition(const std::string& metric);
+
 // Whether case_metric() knows `m` (compare.cpp, beside case_metric).
 bool known_metric(const std::string& m);
 

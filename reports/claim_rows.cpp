@@ -207,7 +207,9 @@ std::vector<Row> claim_rows(const std::vector<std::map<std::string, std::string>
     std::vector<Row> out;
     for (const auto& c : claims) {
         Row row;
-        row.group = field(c, "cases") == "model" ? kModelGroup : "Claims";
+        row.group = field(c, "cases") == "model"          ? kModelGroup
+                    : is_run_condition(field(c, "metric")) ? kRunConditionGroup
+                                                           : "Claims";
         row.source = field(c, "source");
         const std::string cmp = field(c, "comparison");
         row.key = field(c, "id") + " " + field(c, "metric");

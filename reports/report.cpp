@@ -91,12 +91,15 @@ std::string md_escape(const std::string& s) {
 namespace detail {
 
 const std::vector<std::string>& groups() {
-    static const std::vector<std::string> g = {"Table 3", "Table 4", "Table 5", "Table 6",
-                                               "Table 7", "Table 8", "Claims",  kModelGroup};
+    static const std::vector<std::string> g = {"Table 3", "Table 4",   "Table 5",
+                                               "Table 6", "Table 7",   "Table 8",
+                                               "Claims",  kModelGroup, kRunConditionGroup};
     return g;
 }
 
-bool is_simulation_group(const std::string& group) { return group != kModelGroup; }
+bool is_simulation_group(const std::string& group) {
+    return group != kModelGroup && group != kRunConditionGroup;
+}
 
 std::string counts_line(const std::string& label, const Counts& c) {
     const std::string n = " (" + std::to_string(c.total()) + " rows)";
@@ -104,6 +107,10 @@ std::string counts_line(const std::string& label, const Counts& c) {
         return label + " (the analytical model alone; not counted with the simulations): " +
                std::to_string(c.holds) + " hold, " + std::to_string(c.does_not_hold) +
                " do not hold, " + std::to_string(c.no_data + c.not_judged) + " not evaluated" + n;
+    if (label == kRunConditionGroup)
+        return label + " (what was run; not counted with the claims): " + std::to_string(c.pass) +
+               " met, " + std::to_string(c.fail) + " not met, " + std::to_string(c.not_run) +
+               " not run" + n;
     return label + ": " + std::to_string(c.pass) + " pass, " + std::to_string(c.fail) + " fail; " +
            std::to_string(c.not_run) + " not run, " + std::to_string(c.no_data) + " no data, " +
            std::to_string(c.not_judged) + " not judged" + n;

@@ -13,6 +13,8 @@
 //                 metric not supported);
 //   holds / does not hold   a property of the analytical model alone (group "Model properties"),
 //                 never counted with the simulation groups.
+// A claim about what was run (group "Run conditions") reads pass / fail / not run, and is never
+// counted with the claims or overall either.
 #include <map>
 #include <memory>
 #include <optional>
@@ -116,6 +118,9 @@ inline constexpr const char* kDoesNotHold = "does not hold";
 
 // The group of the claims that are properties of the analytical model alone.
 inline constexpr const char* kModelGroup = "Model properties";
+// The group of the claims that say what was run (setup_case_count: every case has a result), not
+// what the runs found: shown with the run conditions, never counted with the claims.
+inline constexpr const char* kRunConditionGroup = "Run conditions";
 
 struct Row {
     std::string source, key, case_name, status, unit, note;
@@ -195,7 +200,8 @@ struct ErrorStats {
 struct Outcome {
     std::map<std::string, Counts> per_group;
     std::vector<ErrorStats> stats;  // per table and quantity (summary_stats.hpp)
-    Counts overall;                 // the simulation groups (Tables 3-8, Claims); never kModelGroup
+    Counts overall;  // the simulation groups (Tables 3-8, Claims); never kModelGroup or
+                     // kRunConditionGroup
     std::vector<Row> rows;
     std::vector<std::string> summary_lines;  // the lines at the top of the report
     bool plots_available = false;

@@ -252,6 +252,12 @@ void html_summary(const Inputs& in, const Outcome& res, std::ostringstream& h) {
           << m.does_not_hold << " do not hold, " << m.no_data + m.not_judged
           << " not evaluated.</p>\n";
     }
+    if (res.per_group.count(kRunConditionGroup)) {
+        const Counts& m = res.per_group.at(kRunConditionGroup);
+        h << "<p><a href=\"#" << anchor(kRunConditionGroup) << "\">" << kRunConditionGroup
+          << "</a> (what was run, not counted above): " << m.pass << " met, " << m.fail
+          << " not met, " << m.not_run << " not run.</p>\n";
+    }
     h << "<p>Statuses:</p><ul class=\"small\">";
     for (const auto& [s, what] : status_legend())
         h << "<li><b>" << esc(s) << "</b>: " << esc(what) << "</li>";

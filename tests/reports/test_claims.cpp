@@ -68,6 +68,7 @@ TEST(ClaimMetrics, CaseCountCountsCompleteRunsNotTheCatalog) {
     const Claim k{"all", "case_count", "approx", "96", "96", "96"};
     const Row all = judge(k, c);
     EXPECT_EQ(all.status, st::kPass);
+    EXPECT_EQ(all.group, bb::report::kRunConditionGroup);  // what ran, not a claim
     EXPECT_DOUBLE_EQ(*all.ours, 96);
     c["bi-psd6-a45-free"].state = "partial";
     EXPECT_EQ(judge(k, c).status, st::kNotRun);

@@ -148,9 +148,9 @@ TEST(Report, SummaryCountsAndRunConditions) {
     // The top-level layout of diff.json (reports/README.md), and nothing else.
     std::vector<std::string> keys;
     for (const auto& [k, v] : f.diff.object()) keys.push_back(k);
-    const std::vector<std::string> layout = {
-        "conditions",    "force_convergence", "psi_normalisation", "rows", "summary",
-        "summary_stats", "tradeoff",          "why_we_differ"};
+    const std::vector<std::string> layout = {"conditions", "force_convergence", "psi_normalisation",
+                                             "rows",       "summary",           "summary_stats",
+                                             "tradeoff",   "why_we_differ"};
     EXPECT_EQ(keys, layout);
     EXPECT_EQ(f.diff.at("tradeoff").at("source").string(), "none");
 
@@ -248,9 +248,18 @@ TEST(Report, ProjectReferenceTablesOnFixture) {
     o.plots = false;
     bb::report::run(o);
     auto diff = bb::json::parse_file((root / "out" / "diff.json").string());
-    std::map<std::string, std::string> st;
-    for (const auto& r : diff.at("rows").array())
+    std::map<std::string, std::string> st, group;
+    int counted = 0;
+    for (const auto& r : diff.at("rows").array()) {
         st[r.at("key").string()] = r.at("status").string();
+        group[r.at("key").string()] = r.at("group").string();
+        counted += r.at("group").string() != "Model properties" &&
+                   r.at("group").string() != "Run conditions";
+    }
+    // What was run is a run condition: neither a claim nor in the overall count.
+    EXPECT_EQ(group["setup_case_count case_count"], "Run conditions");
+    EXPECT_EQ(diff.at("summary").at("Run conditions").at("total").number(), 1);
+    EXPECT_EQ(diff.at("summary").at("overall").at("total").number(), counted);
     EXPECT_EQ(st["mono-d10-a35 R1 F_peak"], "pass");  // +5 % within Table 6's 6 %
     EXPECT_EQ(st["mono-d10-a35 R2 F_peak"], "fail");
     EXPECT_EQ(st["mono-d10-a35 N_Fr"], "fail");
@@ -303,7 +312,9 @@ TEST(Report, NoRunsNoPasses) {
         const auto& m = out.per_group.at(bb::report::kModelGroup);
         EXPECT_EQ(m.holds, 2) << name;
         int simulated_rows = 0;
-        for (const auto& r : out.rows) simulated_rows += r.group != bb::report::kModelGroup;
+        for (const auto& r : out.rows)
+            simulated_rows +=
+                r.group != bb::report::kModelGroup && r.group != bb::report::kRunConditionGroup;
         EXPECT_EQ(out.overall.total(), simulated_rows);
         EXPECT_EQ(out.overall.holds, 0);
     }
