@@ -710,22 +710,53 @@ void eval_bi_spread_vs_slope(const ClaimInput& in, Probe& p, ClaimEval& e) {
     e.detail = "PSD range of F_R1_peak: 25 deg " + num(*s25) + " N, 45 deg " + num(*s45) + " N";
 }
 
-// At every slope the R1 peak and the R1 impulse correlate positively with the 16 mm fraction
-// (Spearman; the peak sequence need not be monotone).
+// The largest fall of a value below an earlier one of the sequence, relative to that earlier
+// value (0 for a sequence that never falls): how far from monotonously rising it is.
+double largest_relative_fall(const std::vector<double>& v) {
+    double top = -INFINITY, fall = 0;
+    for (double x : v) {
+        top = std::max(top, x);
+        if (top > 0) fall = std::max(fall, (top - x) / top);
+    }
+    return fall;
+}
+
+// fig7_bi_not_monotone, at every slope, over the PSDs in order of their 16 mm fraction: the R1
+// peak "does not develop monotonously" (it falls below an earlier PSD's peak by more than the
+// paper's resolution between neighbouring PSDs, tolerances.csv Table 8 F_peak, as Table 8 itself
+// does at every slope), "roughly larger values are observed" (Spearman of the peak with the 16 mm
+// fraction > 0) and "the raw force impulse grows" (its Spearman > 0). Shown: the smallest fall.
 void eval_force_vs_psd(const ClaimInput& in, Probe& p, ClaimEval& e) {
+    const Tolerance t = find_tolerance(in.tolerances, "Table 8", "F_peak");
+    if (t.relative < 0) {
+        e.not_judged = "tolerances.csv has no relative Table 8 F_peak tolerance";
+        return;
+    }
     const auto bi = baffle_specs(in.names, "bi");
-    double worst_peak = INFINITY, worst_impulse = INFINITY;
+    double worst_peak = INFINITY, worst_impulse = INFINITY, least_fall = INFINITY;
     for (const auto& [key, worst] : {std::pair<const char*, double*>{"F_R1_peak", &worst_peak},
                                      {"ts_impulse_R1", &worst_impulse}})
-        for (const auto& [a, xy] : by_slope_psd(bi, p, key))
+        for (const auto& [a, xy] : by_slope_psd(bi, p, key)) {
             if (auto r = p.finite(spearman(xy.first, xy.second),
                                   std::string(key) + " Spearman at " + deg(a) + " deg"))
                 *worst = std::min(*worst, *r);
-    if (!std::isfinite(worst_peak) || !std::isfinite(worst_impulse)) return;
-    e.shown = worst_peak;
-    e.verdict = worst_peak > 0 && worst_impulse > 0;
-    e.detail = "min over slopes of Spearman(16 mm fraction, F_R1_peak) " + num(worst_peak) +
-               ", of Spearman(16 mm fraction, R1 impulse) " + num(worst_impulse);
+            if (worst != &worst_peak) continue;
+            std::vector<std::pair<double, double>> by_fraction;
+            for (size_t i = 0; i < xy.first.size(); ++i)
+                by_fraction.emplace_back(xy.first[i], xy.second[i]);
+            std::sort(by_fraction.begin(), by_fraction.end());
+            std::vector<double> seq;
+            for (const auto& [f, v] : by_fraction) seq.push_back(v);
+            least_fall = std::min(least_fall, largest_relative_fall(seq));
+        }
+    if (!std::isfinite(worst_peak) || !std::isfinite(worst_impulse) || !std::isfinite(least_fall))
+        return;
+    e.shown = least_fall;
+    e.verdict = least_fall > t.relative && worst_peak > 0 && worst_impulse > 0;
+    e.detail = "min over slopes of the largest fall of the R1 peak below an earlier PSD's " +
+               num(least_fall) + " (needs > " + num(t.relative) +
+               ", Table 8's neighbour resolution), of Spearman(16 mm fraction, F_R1_peak) " +
+               num(worst_peak) + ", of Spearman(16 mm fraction, R1 impulse) " + num(worst_impulse);
 }
 
 // At 45 deg the R2 peaks of PSD5/6 lie below those of PSD1-4, and the correlation of the R2 peak
@@ -1000,7 +1031,8 @@ const std::vector<std::pair<std::string, std::string>>& claim_metric_docs() {
          "energy_Ed_pp_increase_vs_NFr_slope (>0, size spread < slope spread), "
          "energy_Ed_pf_difference_vs_NFr_slope (<0), energy_Ed_pp_over_Ed_pf_final, "
          "static_share_R1_at_peak, force_R1_peak_bi_within_mono_8_16 (Table 8 F_peak "
-         "tolerance), force_R1_peak_bi_spread_vs_slope, force_R1_peak_vs_psd (peak and impulse), "
+         "tolerance), force_R1_peak_bi_spread_vs_slope, force_R1_peak_vs_psd (a fall of the peak "
+         "beyond the Table 8 F_peak tolerance, peak and impulse rank correlations > 0), "
          "force_R2_over_R1_impulse, force_R2_peak_vs_psd, force_species16_share_R2_at_peak, "
          "eq9_alpha0_max_rel_error, eq9_no_alpha0_argmax_size, eq18_runup_rel_error, "
          "psi_e_vs_psi_m_NFr_dependence"},

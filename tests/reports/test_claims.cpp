@@ -183,12 +183,6 @@ TEST(ClaimMetrics, BidisperseForceTrends) {
     const Row s = judge({kBiNames, "force_R1_peak_bi_spread_vs_slope", "trend"}, c);
     EXPECT_EQ(s.status, st::kPass);
     EXPECT_NEAR(*s.ours, 60.0 / 3.0, 1e-12);
-    // Peaks and impulses rise with the 16 mm fraction at both slopes: Spearman 1. With the
-    // PSD6 45 deg impulse set to 1: ranks (1, 2, 3, 0), sum d^2 = 12, rho = 1 - 72/60 < 0.
-    EXPECT_EQ(judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, c).status, st::kPass);
-    Cases falling = c;
-    falling["bi-psd6-a45-baffle"].summary["ts_impulse_R1"] = 1.0;
-    EXPECT_EQ(judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, falling).status, st::kFail);
     // R2 at 45 deg: PSD5/6 (100, 90 N) below PSD1/2 (120, 110 N); Spearman 45 deg -1 < 25 deg +1.
     const Row r2 = judge({kBiNames, "force_R2_peak_vs_psd", "trend"}, c);
     EXPECT_EQ(r2.status, st::kPass);
@@ -199,18 +193,86 @@ TEST(ClaimMetrics, BidisperseForceTrends) {
     EXPECT_EQ(judge({kBiNames, "force_R2_over_R1_impulse", "trend"}, c).status, st::kFail);
 }
 
-// fig7_bi_not_monotone judges two halves, the R1 peak's and the R1 impulse's rank correlation;
-// here the impulses rise at both slopes and the peak alone decides.
-TEST(ClaimMetrics, BidisperseR1PeakHalfDecidesAlone) {
+// fig7_bi_not_monotone: the R1 peaks of bi_forces() with a fall at both slopes, PSD5 below PSD2:
+// 25 deg (100, 120, 105, 130 N), a fall of 15/120 = 12.5 %; 45 deg (300, 360, 320, 380 N),
+// 40/360 = 11.1 %; both above Table 8's 8.5 % neighbour resolution. Ranks (1, 3, 2, 4): sum d^2
+// = 2, Spearman 1 - 12/60 = 0.8 > 0. The impulses rise at both slopes (Spearman 1).
+Cases bi_not_monotone() {
     Cases c = bi_forces();
-    // PSD6 at 45 deg drops to 250 N: peaks (300, 320, 340, 250), ranks (2, 3, 4, 1) against the
-    // 16 mm fractions' (1, 2, 3, 4), sum d^2 = 1 + 1 + 1 + 9 = 12, rho = 1 - 6 x 12 / 60 = -0.2
-    // (25 deg stays +1); the impulses still rank (1, 2, 3, 4) at both slopes: +1.
-    c["bi-psd6-a45-baffle"].summary["F_R1_peak"] = 250.0;
-    const Row r = judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, c);
-    EXPECT_EQ(r.status, st::kFail);
+    const char* psd[4] = {"psd1", "psd2", "psd5", "psd6"};
+    const double p25[4] = {100, 120, 105, 130}, p45[4] = {300, 360, 320, 380};
+    for (int i = 0; i < 4; ++i) {
+        c[std::string("bi-") + psd[i] + "-a25-baffle"].summary["F_R1_peak"] = p25[i];
+        c[std::string("bi-") + psd[i] + "-a45-baffle"].summary["F_R1_peak"] = p45[i];
+    }
+    return c;
+}
+const Records kTable8Tolerance = {
+    {{"source", "Table 8"}, {"quantity", "F_peak"}, {"relative", "0.085"}, {"absolute", ""}}};
+Row not_monotone(const Cases& c, const Records& tol = kTable8Tolerance) {
+    return judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, c, nullptr, tol);
+}
+
+// "Does not develop monotonously": a sequence that falls by more than the resolution at every
+// slope passes; a monotone one fails, and so does one whose only fall is within the resolution.
+TEST(ClaimMetrics, BidisperseR1PeakNotMonotone) {
+    const Row r = not_monotone(bi_not_monotone());
+    EXPECT_EQ(r.status, st::kPass) << r.note;
     ASSERT_TRUE(r.ours);
-    EXPECT_NEAR(*r.ours, -0.2, 1e-12);  // the smaller peak correlation, shown
+    EXPECT_NEAR(*r.ours, 40.0 / 360.0, 1e-12);  // the smaller of the two slopes' falls
+    // bi_forces() rises at both slopes (100..103 N, 300..360 N): Spearman +1 everywhere, the
+    // sign criterion alone would pass it; it never falls.
+    const Row mono = not_monotone(bi_forces());
+    EXPECT_EQ(mono.status, st::kFail);
+    ASSERT_TRUE(mono.ours);
+    EXPECT_EQ(*mono.ours, 0.0);
+    // 45 deg falls 360 -> 340 N only, 5.6 % < 8.5 % (25 deg still 12.5 %): every slope must fall.
+    Cases small = bi_not_monotone();
+    small["bi-psd5-a45-baffle"].summary["F_R1_peak"] = 340.0;
+    EXPECT_EQ(not_monotone(small).status, st::kFail);
+    EXPECT_NEAR(*not_monotone(small).ours, 20.0 / 360.0, 1e-12);
+    // Without the resolution to judge the fall against, the claim is not judged.
+    EXPECT_EQ(not_monotone(bi_not_monotone(), {}).status, st::kNotJudged);
+}
+
+// The paper's own Table 8 R1 peaks pass: at every slope they fall below PSD3's by 11.8 %
+// (25 deg, 103.60 -> 91.42 N), 14.6 % (35 deg, 215.55 -> 184.02) and 9.1 % (45 deg, 380.78 ->
+// 346.21), and they correlate positively with the 16 mm fraction; impulses rising.
+TEST(ClaimMetrics, BidisperseR1PeakNotMonotoneOnTable8) {
+    const std::map<double, std::vector<double>> table8 = {
+        {25, {89.82, 90.82, 103.60, 99.55, 91.42, 94.90}},
+        {35, {184.91, 181.75, 215.55, 184.02, 202.86, 225.09}},
+        {45, {310.75, 337.33, 380.78, 346.21, 374.65, 395.39}}};
+    Cases c;
+    std::string names;
+    for (const auto& [a, f] : table8)
+        for (int k = 0; k < 6; ++k) {
+            const std::string n =
+                "bi-psd" + std::to_string(k + 1) + "-a" + std::to_string(int(a)) + "-baffle";
+            put(c, n, {{"F_R1_peak", f[size_t(k)]}, {"ts_impulse_R1", 10.0 + k}});
+            names += n + " ";
+        }
+    const Row r = judge({names, "force_R1_peak_vs_psd", "trend"}, c, nullptr, kTable8Tolerance);
+    EXPECT_EQ(r.status, st::kPass) << r.note;
+    ASSERT_TRUE(r.ours);
+    EXPECT_NEAR(*r.ours, (380.78 - 346.21) / 380.78, 1e-12);
+}
+
+// Its other two halves each decide alone on the non-monotone peaks: the peak's rank correlation
+// and the impulse's.
+TEST(ClaimMetrics, BidisperseR1PeakHalfDecidesAlone) {
+    // PSD6 at 45 deg drops to 250 N: peaks (300, 360, 320, 250), ranks (2, 4, 3, 1) against the
+    // 16 mm fractions' (1, 2, 3, 4), sum d^2 = 1 + 4 + 0 + 9 = 14, rho = 1 - 6 x 14 / 60 = -0.4
+    // (25 deg stays 0.8); its fall is 110/360, above the resolution; the impulses still rise.
+    Cases c = bi_not_monotone();
+    c["bi-psd6-a45-baffle"].summary["F_R1_peak"] = 250.0;
+    const Row r = not_monotone(c);
+    EXPECT_EQ(r.status, st::kFail);
+    EXPECT_NE(r.note.find("Spearman(16 mm fraction, F_R1_peak) -0.4"), std::string::npos) << r.note;
+    // The impulse half: PSD6's 45 deg impulse set to 1: ranks (2, 3, 4, 1), rho -0.2 < 0.
+    Cases falling = bi_not_monotone();
+    falling["bi-psd6-a45-baffle"].summary["ts_impulse_R1"] = 1.0;
+    EXPECT_EQ(not_monotone(falling).status, st::kFail);
 }
 
 // fig7b_R2_filtration judges two halves: at 45 deg PSD5/6 below PSD1-4, and the correlation with
