@@ -7,7 +7,9 @@
 #include <regex>
 #include <sstream>
 
+#include "catalog.hpp"
 #include "claim_metrics.hpp"
+#include "noise.hpp"
 #include "report.hpp"
 #include "text.hpp"
 
@@ -118,6 +120,15 @@ Bound claim_bound(const std::map<std::string, std::string>& c, Row& row, const R
         if (upper) b.hi = *upper;
         row.tolerance =
             "[" + (lower ? num(b.lo) : "-inf") + ", " + (upper ? num(b.hi) : "inf") + "]";
+    } else if (cmp == "noise_approx" && pub &&
+               text::half_unit_of_last_digit(field(c, "published"))) {
+        row.tolerance = "± 2 σ_d (noise model, per case)";
+    } else if (cmp == "noise_less_than" && upper) {
+        b.hi = *upper;
+        row.tolerance = "< " + num(b.hi) + " × (1 + 2 σ) (noise model, per case)";
+    } else if (cmp == "noise_approx" || cmp == "noise_less_than") {
+        b.missing = cmp == "noise_approx" ? "noise_approx claim without one printed number"
+                                          : "noise_less_than claim without an upper bound";
     } else if (cmp == "trend" || cmp == "none") {
         row.tolerance = cmp == "trend" ? "trend (see how_compared)" : "shown, not judged";
     } else if (cmp == "refit") {
@@ -198,16 +209,74 @@ void settle(Row& row, const ClaimEval& e, Bound b, const std::string& cmp) {
     set_status(row, in_band && verdict ? status::kPass : status::kFail, why);
 }
 
+// A band from our measured scatter (reports/README.md, "Claims judged against our noise"): σ of
+// one run for the claim's metric at each case's mean diameter and slope (noise.hpp). noise_approx:
+// the published number is one run of the paper's, so |ours − published| ≤ 2 σ_d |published| with
+// σ_d = √(2σ² + (u/√12/|published|)²), u the printed unit (the rule of the table cells' noise
+// verdict); noise_less_than: a bound the paper states, so ours < upper (1 + 2σ), one run's scatter.
+void settle_noise(Row& row, const ClaimEval& e, const ClaimInput& in, const noise::Model* model) {
+    if (!e.not_judged.empty()) return set_status(row, status::kNotJudged, e.not_judged);
+    if (!e.not_run.empty())
+        return set_status(row, status::kNotRun, "not run: " + listing(e.not_run));
+    if (!e.no_data.empty())
+        return set_status(row, status::kNoData, "no data: " + listing(e.no_data));
+    if (e.values.size() != in.names.size() || e.values.empty())
+        return set_status(row, status::kNotJudged,
+                          "a noise band needs one value per listed case (no aggregate)");
+    const std::string metric = claim_metric_alias(in.metric);
+    const bool approx = in.comparison == "noise_approx";
+    const double unit = approx ? 2 * *text::half_unit_of_last_digit(in.published_text) : 0.0;
+    double worst_margin = INFINITY, worst_half = NAN;
+    std::optional<double> worst;
+    for (size_t i = 0; i < in.names.size(); ++i) {
+        const std::string& name = in.names[i];
+        const auto spec = parse_case(name);
+        const noise::MetricNoise* mn = model && spec ? model->find(spec->variant, metric) : nullptr;
+        if (!mn)
+            return set_status(
+                row, status::kNotJudged,
+                "no noise model for " + metric + (spec ? " (" + spec->variant + ")" : ""));
+        const exp::Case& c = exp::find_case(name);
+        const double sigma = mn->sigma_for(c.mean_diameter(), c.slope_deg);
+        const double v = e.values[i];
+        double half, margin;
+        if (approx) {
+            const double pub = std::fabs(*in.published);
+            const double round_rel = unit / std::sqrt(12.0) / pub;
+            half = 2 * std::sqrt(2 * sigma * sigma + round_rel * round_rel) * pub;
+            margin = half - std::fabs(v - *in.published);
+        } else {
+            half = 2 * sigma * *in.upper;
+            margin = *in.upper + half - v;
+        }
+        if (!std::isfinite(margin))
+            return set_status(row, status::kNoData, name + ": band not computable");
+        if (!worst || margin < worst_margin) worst_margin = margin, worst = v, worst_half = half;
+    }
+    row.ours = worst;
+    if (approx) {
+        row.difference = (*worst - *in.published) / std::fabs(*in.published);
+        row.tolerance_value = worst_half;
+        row.tolerance = "± " + num(worst_half) + " (2 σ_d, noise model)";
+    }
+    const bool in_band = approx ? worst_margin >= 0 : worst_margin > 0;
+    std::string why = std::string(approx ? "band ± " : "bound + ") + num(worst_half) +
+                      " for the worst case (2 σ" + (approx ? "_d" : "") + " of " + metric + ")";
+    if (e.values.size() > 1)
+        why = "worst of " + std::to_string(e.values.size()) + " values; " + why;
+    set_status(row, in_band ? status::kPass : status::kFail, why);
+}
+
 }  // namespace
 
 std::vector<Row> claim_rows(const std::vector<std::map<std::string, std::string>>& claims,
                             const std::map<std::string, CaseData>& cases,
                             const std::vector<std::map<std::string, std::string>>& tolerances,
-                            const FitSummary* fit) {
+                            const FitSummary* fit, const noise::Model* noise) {
     std::vector<Row> out;
     for (const auto& c : claims) {
         Row row;
-        row.group = field(c, "cases") == "model"          ? kModelGroup
+        row.group = field(c, "cases") == "model"           ? kModelGroup
                     : is_run_condition(field(c, "metric")) ? kRunConditionGroup
                                                            : "Claims";
         row.source = field(c, "source");
@@ -236,9 +305,14 @@ std::vector<Row> claim_rows(const std::vector<std::map<std::string, std::string>
             out.push_back(row);
             continue;
         }
+        const bool by_noise = cmp == "noise_approx" || cmp == "noise_less_than";
+        if (by_noise) in.comparison = cmp == "noise_approx" ? "approx" : "less_than";
         std::optional<ClaimEval> e = special_claim_metric(in);
         if (!e) e = generic_claim_metric(in);
-        if (cmp == "none" && !e->model) {
+        if (by_noise) {
+            in.comparison = cmp;
+            settle_noise(row, *e, in, noise);
+        } else if (cmp == "none" && !e->model) {
             // Shown for the reader; the claim has no criterion the report could judge.
             row.ours = e->values.empty()
                            ? e->shown

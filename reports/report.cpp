@@ -172,7 +172,8 @@ Inputs load_inputs(const Options& opt) {
 void judge_rows(const Inputs& in, Outcome& res) {
     res.rows = table_rows(in.ref_dir, in.cases, in.tolerances);
     noise::judge_noise(res.rows, in.noise ? &*in.noise : nullptr);
-    auto crow = claim_rows(in.claims, in.cases, in.tolerances, &in.fit);
+    auto crow =
+        claim_rows(in.claims, in.cases, in.tolerances, &in.fit, in.noise ? &*in.noise : nullptr);
     res.rows.insert(res.rows.end(), crow.begin(), crow.end());
     for (const auto& r : res.rows) {
         res.per_group[r.group].add(r.status);

@@ -158,13 +158,17 @@ std::vector<Row> table_rows(const std::string& reference_dir,
                             const std::vector<std::map<std::string, std::string>>& tolerances);
 
 struct FitSummary;  // model.hpp
+namespace noise {
+struct Model;  // noise.hpp
+}
 
 // Every row of claims.csv. The supported metrics are listed by supported_metrics(); `fit` (the
-// read fit.json, may be null) serves the refit claims.
+// read fit.json, may be null) serves the refit claims; `noise` (may be null) the claims whose band
+// is the scatter of one run (comparisons noise_approx, noise_less_than: reports/README.md).
 std::vector<Row> claim_rows(const std::vector<std::map<std::string, std::string>>& claims,
                             const std::map<std::string, CaseData>& cases,
                             const std::vector<std::map<std::string, std::string>>& tolerances,
-                            const FitSummary* fit = nullptr);
+                            const FitSummary* fit = nullptr, const noise::Model* noise = nullptr);
 const std::vector<std::pair<std::string, std::string>>& supported_metrics();
 
 // A per-case metric value (see supported_metrics); nullopt when it cannot be computed.

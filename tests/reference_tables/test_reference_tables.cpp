@@ -426,8 +426,11 @@ TEST(Claims, SchemaAndBounds) {
     ASSERT_GT(t.size(), 0u);
     // refit: our refit's 95 % interval around the published coefficient (reports/README.md);
     // none: shown, never judged (the row's tolerance_reason says why).
-    const std::set<std::string> comparisons = {"approx", "less_than", "greater_than", "range",
-                                               "trend",  "refit",     "none"};
+    // noise_approx / noise_less_than: the band is our measured scatter of one run (the noise
+    // model), around the printed number or beyond the stated bound.
+    const std::set<std::string> comparisons = {"approx", "less_than",    "greater_than",
+                                               "range",  "trend",        "refit",
+                                               "none",   "noise_approx", "noise_less_than"};
     // snake_case; capitals are kept where they name a symbol (Ek, R2, NFr), as in the lead's ids.
     const std::regex id_re("[a-z][A-Za-z0-9]*(_[A-Za-z0-9]+)*");
     const std::regex metric_re("[A-Za-z0-9]+(_[A-Za-z0-9]+)*");
@@ -460,7 +463,7 @@ TEST(Claims, SchemaAndBounds) {
         if (cmp == "approx" || cmp == "range") {
             EXPECT_TRUE(has_lo && has_hi) << where;
         }
-        if (cmp == "less_than") {
+        if (cmp == "less_than" || cmp == "noise_less_than") {
             EXPECT_TRUE(has_hi) << where;
         }
         if (cmp == "greater_than") {

@@ -9,6 +9,7 @@
 
 #include "claim_metrics.hpp"
 #include "model.hpp"
+#include "noise.hpp"
 #include "report.hpp"
 
 namespace bbclaims {
@@ -34,7 +35,7 @@ struct Claim {
 };
 
 inline Row judge(const Claim& k, const Cases& cases, const FitSummary* fit = nullptr,
-                 const Records& tolerances = {}) {
+                 const Records& tolerances = {}, const bb::report::noise::Model* noise = nullptr) {
     const std::map<std::string, std::string> rec = {{"id", "T"},
                                                     {"source", "test"},
                                                     {"statement", "s"},
@@ -47,7 +48,7 @@ inline Row judge(const Claim& k, const Cases& cases, const FitSummary* fit = nul
                                                     {"unit", "-"},
                                                     {"tolerance_reason", "why"},
                                                     {"how_compared", "how"}};
-    const auto rows = bb::report::claim_rows({rec}, cases, tolerances, fit);
+    const auto rows = bb::report::claim_rows({rec}, cases, tolerances, fit, noise);
     EXPECT_EQ(rows.size(), 1u);
     return rows.at(0);
 }

@@ -354,8 +354,12 @@ std::map<std::string, Row> project_claims_show(const Cases& c,
                                                const std::map<std::string, double>& want) {
     const auto claims =
         bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
+    // The committed noise model serves the rows whose band is one run's scatter.
+    const auto noise = bb::report::noise::load_default();
+    EXPECT_TRUE(noise.has_value());
     std::map<std::string, Row> rows;
-    for (const auto& r : bb::report::claim_rows(claims, c, {}, nullptr)) rows[r.key] = r;
+    for (const auto& r : bb::report::claim_rows(claims, c, {}, nullptr, noise ? &*noise : nullptr))
+        rows[r.key] = r;
     for (const auto& [key, value] : want) {
         EXPECT_TRUE(rows.count(key)) << key;
         if (!rows.count(key)) continue;
@@ -474,3 +478,78 @@ TEST(ClaimMetrics, ProjectClaimsOverAllMonoPairs) {
 }
 
 }  // namespace
+
+// ---- bands from our noise ---------------------------------------------------------------------
+
+namespace {
+bb::report::noise::Model one_metric_noise(const std::string& metric, double sigma) {
+    bb::report::noise::Model m;
+    bb::report::noise::MetricNoise n;
+    n.variant = "baffle";
+    n.metric = metric;
+    n.pooled.sigma = sigma;
+    m.metrics.push_back(n);
+    return m;
+}
+}  // namespace
+
+// noise_approx: a published time of one run, 1.25 s printed to 0.01 s, against σ = 5 % of one
+// run: σ_d = √(2 × 0.05² + (0.01/√12/1.25)²) = 0.070748, band ± 2 σ_d × 1.25 = ± 0.17687 s.
+TEST(ClaimMetrics, NoiseApproxBandIsTwoSigmaOfTheDifferenceOfTwoRuns) {
+    const auto model = one_metric_noise("t_runup_peak", 0.05);
+    const Claim k{"mono-d10-a35-baffle", "runup_peak_time", "noise_approx", "1.25"};
+    auto at = [&](double t, const bb::report::noise::Model* m) {
+        Cases c;
+        put(c, "mono-d10-a35-baffle", {{"t_runup_peak", t}});
+        return judge(k, c, nullptr, {}, m);
+    };
+    const double half =
+        2 * std::sqrt(2 * 0.05 * 0.05 + std::pow(0.01 / std::sqrt(12.0) / 1.25, 2)) * 1.25;
+    EXPECT_NEAR(half, 0.17687, 1e-5);
+    const Row in = at(1.25 - half + 1e-4, &model);
+    EXPECT_EQ(in.status, st::kPass) << in.note;
+    ASSERT_TRUE(in.tolerance_value);
+    EXPECT_NEAR(*in.tolerance_value, half, 1e-12);
+    EXPECT_EQ(at(1.25 + half + 1e-4, &model).status, st::kFail);
+    EXPECT_EQ(at(1.25 - half - 1e-4, &model).status, st::kFail);
+    // Without a noise model for the metric there is no band: not judged, never a pass.
+    EXPECT_EQ(at(1.25, nullptr).status, st::kNotJudged);
+    const auto other = one_metric_noise("F_R1_peak", 0.05);
+    EXPECT_EQ(at(1.25, &other).status, st::kNotJudged);
+}
+
+// noise_less_than: a stated bound 0.5 and σ = 10 % of one run: every case below 0.5 × 1.2 = 0.6.
+// The paper's own Table 6 ratios 0.512 and 0.525 (7 and 8 mm at 30 deg) pass; 0.61 fails.
+TEST(ClaimMetrics, NoiseLessThanBoundIsWidenedByTwoSigmaOfOneRun) {
+    const auto model = one_metric_noise("R2_over_R1_force", 0.10);
+    const Claim k{"mono-d7-a30-baffle mono-d8-a30-baffle",
+                  "force_R2_over_R1_peak",
+                  "noise_less_than",
+                  "0.5",
+                  "",
+                  "0.5"};
+    auto with = [&](double a, double b) {
+        Cases c;
+        put(c, "mono-d7-a30-baffle", {{"R2_over_R1_force", a}});
+        put(c, "mono-d8-a30-baffle", {{"R2_over_R1_force", b}});
+        return judge(k, c, nullptr, {}, &model);
+    };
+    const Row paper = with(0.512, 0.525);
+    EXPECT_EQ(paper.status, st::kPass) << paper.note;
+    ASSERT_TRUE(paper.ours);
+    EXPECT_DOUBLE_EQ(*paper.ours, 0.525);  // the case nearest its bound
+    EXPECT_EQ(with(0.45, 0.599).status, st::kPass);
+    const Row over = with(0.45, 0.61);
+    EXPECT_EQ(over.status, st::kFail);
+    EXPECT_DOUBLE_EQ(*over.ours, 0.61);
+    // The printed bound alone would fail the paper's own table.
+    EXPECT_EQ(judge({k.cases, k.metric, "less_than", "0.5", "", "0.5"},
+                    [] {
+                        Cases c;
+                        put(c, "mono-d7-a30-baffle", {{"R2_over_R1_force", 0.512}});
+                        put(c, "mono-d8-a30-baffle", {{"R2_over_R1_force", 0.525}});
+                        return c;
+                    }())
+                  .status,
+              st::kFail);
+}
