@@ -423,7 +423,6 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
         {"fig2_baffle_Ed_pp_final energy_Ed_pp_final_frac", 0.428},
         {"fig2_baffle_Ed_pf_final energy_Ed_pf_final_frac", 0.309},
         {"fig2_baffle_Ed_pb_final energy_Ed_pb_final_frac", 0.015},
-        {"fig9_runup_start_time runup_start_time", 0.861},
         {"fig9_runup_peak_time runup_peak_time", 1.251},
         {"fig6_static_share_d7_a25 static_share_R1_at_peak", 0.55},
         {"fig6_static_share_d16_a25 static_share_R1_at_peak", 0.04},
@@ -435,7 +434,12 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
         {"alpha_dyn_over_armanini_a25 alpha_dyn_over_armanini", 1.5 / (1 + 1.0 / 32)},
         {"fig4_large_vs_small_peak force_R1_peak_ratio_d16_over_d7", 250.0 / 160.0},
         {"fig5a_d16_over_d7_a25 force_R1_peak_ratio_d16_over_d7", 1.75}};
-    project_claims_show(c, want);
+    const auto rows = project_claims_show(c, want);
+    // The run-up start time has no measured scatter (the noise model lacks t_runup_start): its
+    // band cannot be built, so it is not judged, and says why.
+    const Row& start = rows.at("fig9_runup_start_time runup_start_time");
+    EXPECT_EQ(start.status, st::kNotJudged);
+    EXPECT_NE(start.note.find("no noise model for t_runup_start"), std::string::npos) << start.note;
 }
 
 // The project's claims over all 30 monodisperse pairs, on values that rise case by case
