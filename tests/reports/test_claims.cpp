@@ -557,3 +557,37 @@ TEST(ClaimMetrics, NoiseLessThanBoundIsWidenedByTwoSigmaOfOneRun) {
                   .status,
               st::kFail);
 }
+
+// fig5b and conclusion5 as claims.csv writes them, on the paper's own Table 6 ratios R2/R1 (two
+// above the printed 0.5: 0.512 at 7 mm 30 deg, 0.525 at 8 mm 30 deg) and the committed noise
+// model: the paper passes its own claim; one case at 0.7 fails it.
+TEST(ClaimMetrics, ProjectR2AttenuationOnTheTable6Ratios) {
+    const auto t6 = bb::report::read_csv_records(std::string(BB_SOURCE_DIR) +
+                                                 "/reference_tables/table6_peak_force_mono.csv");
+    std::map<std::string, std::map<std::string, double>> f;
+    for (const auto& r : t6) {
+        const std::string d = r.at("diameter_mm"), a = r.at("slope_deg");
+        f["mono-d" + d + "-a" + a + "-baffle"][r.at("row")] = std::stod(r.at("value"));
+    }
+    Cases c;
+    double worst = 0;
+    for (const auto& [name, rows] : f) {
+        const double ratio = rows.at("R2") / rows.at("R1");
+        worst = std::max(worst, ratio);
+        put(c, name, {{"R2_over_R1_force", ratio}});
+    }
+    ASSERT_EQ(c.size(), 30u);
+    EXPECT_GT(worst, 0.52);  // the printed bound alone fails the paper
+    const auto claims =
+        bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
+    const auto noise = bb::report::noise::load_default();
+    ASSERT_TRUE(noise);
+    auto status = [&](const Cases& cases) {
+        for (const auto& r : bb::report::claim_rows(claims, cases, {}, nullptr, &*noise))
+            if (r.key == "fig5b_R2_over_R1 force_R2_over_R1_peak") return r.status;
+        return std::string("missing");
+    };
+    EXPECT_EQ(status(c), st::kPass);
+    c["mono-d10-a35-baffle"].summary["R2_over_R1_force"] = 0.7;
+    EXPECT_EQ(status(c), st::kFail);
+}
