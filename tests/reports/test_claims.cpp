@@ -582,12 +582,30 @@ TEST(ClaimMetrics, ProjectR2AttenuationOnTheTable6Ratios) {
         bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
     const auto noise = bb::report::noise::load_default();
     ASSERT_TRUE(noise);
-    auto status = [&](const Cases& cases) {
+    auto status = [&](const Cases& cases, const std::string& key) {
         for (const auto& r : bb::report::claim_rows(claims, cases, {}, nullptr, &*noise))
-            if (r.key == "fig5b_R2_over_R1 force_R2_over_R1_peak") return r.status;
+            if (r.key == key) return r.status;
         return std::string("missing");
     };
-    EXPECT_EQ(status(c), st::kPass);
+    const std::string fig5b = "fig5b_R2_over_R1 force_R2_over_R1_peak",
+                      c5 = "conclusion5_R2_attenuation force_R2_over_R1_peak";
+    EXPECT_EQ(status(c, fig5b), st::kPass);
+    // Conclusion 5 also reads the mixtures: Table 8's R2/R1 (all below 0.5) added.
+    const auto t8 = bb::report::read_csv_records(std::string(BB_SOURCE_DIR) +
+                                                 "/reference_tables/table8_bi_force_runup.csv");
+    std::map<std::string, std::map<std::string, double>> g;
+    for (const auto& r : t8)
+        if (r.at("quantity") == "F_peak") {
+            std::string psd = r.at("psd");
+            for (auto& ch : psd) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+            g["bi-" + psd + "-a" + r.at("slope_deg") + "-baffle"][r.at("row")] =
+                std::stod(r.at("value"));
+        }
+    for (const auto& [name, rows] : g)
+        put(c, name, {{"R2_over_R1_force", rows.at("R2") / rows.at("R1")}});
+    ASSERT_EQ(c.size(), 48u);
+    EXPECT_EQ(status(c, c5), st::kPass);
     c["mono-d10-a35-baffle"].summary["R2_over_R1_force"] = 0.7;
-    EXPECT_EQ(status(c), st::kFail);
+    EXPECT_EQ(status(c, fig5b), st::kFail);
+    EXPECT_EQ(status(c, c5), st::kFail);
 }
