@@ -424,7 +424,6 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
         {"fig2_baffle_Ed_pf_final energy_Ed_pf_final_frac", 0.309},
         {"fig2_baffle_Ed_pb_final energy_Ed_pb_final_frac", 0.015},
         {"fig9_runup_peak_time runup_peak_time", 1.251},
-        {"fig6_static_share_d7_a25 static_share_R1_at_peak", 0.55},
         {"fig6_static_share_d16_a25 static_share_R1_at_peak", 0.04},
         {"fig6_dynamic_dominant dynamic_share_R1_impulse", 0.7},  // nearest the bound 0.5
         {"fig8_psd2_fine_dominates force_species16_share_R1_at_peak", 0.3},
@@ -435,6 +434,14 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
         {"fig4_large_vs_small_peak force_R1_peak_ratio_d16_over_d7", 250.0 / 160.0},
         {"fig5a_d16_over_d7_a25 force_R1_peak_ratio_d16_over_d7", 1.75}};
     const auto rows = project_claims_show(c, want);
+    // Rows any plausible run meets are shown, not judged.
+    for (const auto& [key, shown] : std::map<std::string, double>{
+             {"fig6_static_share_d7_a25 static_share_R1_at_peak", 0.55}}) {
+        const Row& r = rows.at(key);
+        EXPECT_EQ(r.status, st::kNotJudged) << key;
+        ASSERT_TRUE(r.ours) << key;
+        EXPECT_DOUBLE_EQ(*r.ours, shown) << key;
+    }
     // fig2_baffle_Ed_pb_final is bounded from below too (Fig. 3b's 0.5 % less its rounding): a run
     // whose baffles dissipate nothing fails it.
     Cases lossless = c;
@@ -482,16 +489,6 @@ TEST(ClaimMetrics, ProjectClaimsOverAllMonoPairs) {
         {"fig3_Ed_pb_range energy_Ed_pb_peak_frac", 0.006},
         {"fig5b_R2_over_R1 force_R2_over_R1_peak", 0.30 + 0.005 * 29}};
     const auto rows = project_claims_show(c, want);
-    // fig2_baffle_Ed_pb_final is bounded from below too (Fig. 3b's 0.5 % less its rounding): a run
-    // whose baffles dissipate nothing fails it.
-    Cases lossless = c;
-    lossless["mono-d10-a35-baffle"].summary["E_d_pb_final_frac"] = 0.001;
-    for (const auto& r :
-         bb::report::claim_rows(bb::report::read_csv_records(std::string(BB_SOURCE_DIR) +
-                                                             "/reference_tables/claims.csv"),
-                                lossless, {}, nullptr))
-        if (r.key == "fig2_baffle_Ed_pb_final energy_Ed_pb_final_frac")
-            EXPECT_EQ(r.status, st::kFail);
     // With the bands of claims.csv: the pb peaks 0.006-0.0205 lie in [0.0025, 0.0275], the
     // largest R2/R1 0.445 is below 0.5, the pp increase 0.05-0.34 inside [0.045, 0.45].
     EXPECT_EQ(rows.at("fig3_Ed_pb_range energy_Ed_pb_peak_frac").status, st::kPass);
