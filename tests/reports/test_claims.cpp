@@ -426,7 +426,6 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
         {"fig9_runup_peak_time runup_peak_time", 1.251},
         {"fig6_static_share_d16_a25 static_share_R1_at_peak", 0.04},
         {"fig6_dynamic_dominant dynamic_share_R1_impulse", 0.7},  // nearest the bound 0.5
-        {"fig8_psd2_fine_dominates force_species16_share_R1_at_peak", 0.3},
         {"fig8_psd4_fine_dominates force_species16_share_R1_at_peak", 0.45},
         {"fig8_psd5_coarse_dominates force_species16_share_R1_at_peak", 0.6},
         {"fig8_psd6_fine_considerable force_species8_share_R1_at_peak", 1 - 0.7},
@@ -436,7 +435,8 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
     const auto rows = project_claims_show(c, want);
     // Rows any plausible run meets are shown, not judged.
     for (const auto& [key, shown] : std::map<std::string, double>{
-             {"fig6_static_share_d7_a25 static_share_R1_at_peak", 0.55}}) {
+             {"fig6_static_share_d7_a25 static_share_R1_at_peak", 0.55},
+             {"fig8_psd2_fine_dominates force_species16_share_R1_at_peak", 0.3}}) {
         const Row& r = rows.at(key);
         EXPECT_EQ(r.status, st::kNotJudged) << key;
         ASSERT_TRUE(r.ours) << key;
