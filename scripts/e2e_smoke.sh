@@ -58,20 +58,26 @@ for g in {r["group"] for r in rows}:
     counted = Counter(key[r["status"]] for r in rows if r["group"] == g)
     for k in key.values():
         assert summary[g][k] == counted[k], (g, k, summary[g][k], counted[k])
-    if g != "Model properties":
+    if g not in ("Model properties", "Run conditions"):
         overall.update(counted)
 for k in key.values():
     assert summary["overall"][k] == overall[k], ("overall", k)
-assert summary["overall"]["total"] == sum(1 for r in rows if r["group"] != "Model properties")
+assert summary["overall"]["total"] == sum(
+    1 for r in rows if r["group"] not in ("Model properties", "Run conditions"))
+assert [r["key"] for r in rows if r["group"] == "Run conditions"] == ["setup_case_count case_count"]
 # Every table cell of the two smoke cases is judged on a finite value of ours.
 smoke = [r for r in rows if r["group"].startswith("Table") and r["case"].startswith("mono-d10-a35-")]
 assert len(smoke) == 10, "Tables 3, 4, 6, 7 hold 10 cells of 10 mm at 35 deg, got %d" % len(smoke)
 for r in smoke:
     assert r["status"] in ("pass", "fail") and isinstance(r["ours"], float) and math.isfinite(r["ours"]), r
-# The claims on these two runs alone are judged (Fig. 2 energies, Fig. 9 times).
+# The claims on these two runs alone are judged (Fig. 2 energies, Fig. 9 peak time); the run-up
+# start time reads not judged while the noise model has no scatter for it.
 two = [r for r in rows if r["group"] == "Claims" and set(r["case"].split()) <= {"mono-d10-a35-free", "mono-d10-a35-baffle"}]
 assert len(two) >= 10, "claims on the smoke cases: %d" % len(two)
 for r in two:
+    if r["key"] == "fig9_runup_start_time runup_start_time":
+        assert r["status"] == "not judged" and "no noise model" in r["note"], r
+        continue
     assert r["status"] in ("pass", "fail"), (r["key"], r["status"], r.get("note"))
 # A case that was not run reads not run; claims needing the whole study, or a refit of it, too.
 other = [r for r in rows if r["case"] == "mono-d16-a45-baffle"]
