@@ -13,6 +13,8 @@
 //                 metric not supported);
 //   holds / does not hold   a property of the analytical model alone (group "Model properties"),
 //                 never counted with the simulation groups.
+// A claim about what was run (group "Run conditions") reads pass / fail / not run, and is never
+// counted with the claims or overall either.
 #include <map>
 #include <memory>
 #include <optional>
@@ -116,6 +118,9 @@ inline constexpr const char* kDoesNotHold = "does not hold";
 
 // The group of the claims that are properties of the analytical model alone.
 inline constexpr const char* kModelGroup = "Model properties";
+// The group of the claims that say what was run (setup_case_count: every case has a result), not
+// what the runs found: shown with the run conditions, never counted with the claims.
+inline constexpr const char* kRunConditionGroup = "Run conditions";
 
 struct Row {
     std::string source, key, case_name, status, unit, note;
@@ -153,13 +158,17 @@ std::vector<Row> table_rows(const std::string& reference_dir,
                             const std::vector<std::map<std::string, std::string>>& tolerances);
 
 struct FitSummary;  // model.hpp
+namespace noise {
+struct Model;  // noise.hpp
+}
 
 // Every row of claims.csv. The supported metrics are listed by supported_metrics(); `fit` (the
-// read fit.json, may be null) serves the refit claims.
+// read fit.json, may be null) serves the refit claims; `noise` (may be null) the claims whose band
+// is the scatter of one run (comparisons noise_approx, noise_less_than: reports/README.md).
 std::vector<Row> claim_rows(const std::vector<std::map<std::string, std::string>>& claims,
                             const std::map<std::string, CaseData>& cases,
                             const std::vector<std::map<std::string, std::string>>& tolerances,
-                            const FitSummary* fit = nullptr);
+                            const FitSummary* fit = nullptr, const noise::Model* noise = nullptr);
 const std::vector<std::pair<std::string, std::string>>& supported_metrics();
 
 // A per-case metric value (see supported_metrics); nullopt when it cannot be computed.
@@ -195,7 +204,8 @@ struct ErrorStats {
 struct Outcome {
     std::map<std::string, Counts> per_group;
     std::vector<ErrorStats> stats;  // per table and quantity (summary_stats.hpp)
-    Counts overall;                 // the simulation groups (Tables 3-8, Claims); never kModelGroup
+    Counts overall;  // the simulation groups (Tables 3-8, Claims); never kModelGroup or
+                     // kRunConditionGroup
     std::vector<Row> rows;
     std::vector<std::string> summary_lines;  // the lines at the top of the report
     bool plots_available = false;

@@ -68,6 +68,7 @@ TEST(ClaimMetrics, CaseCountCountsCompleteRunsNotTheCatalog) {
     const Claim k{"all", "case_count", "approx", "96", "96", "96"};
     const Row all = judge(k, c);
     EXPECT_EQ(all.status, st::kPass);
+    EXPECT_EQ(all.group, bb::report::kRunConditionGroup);  // what ran, not a claim
     EXPECT_DOUBLE_EQ(*all.ours, 96);
     c["bi-psd6-a45-free"].state = "partial";
     EXPECT_EQ(judge(k, c).status, st::kNotRun);
@@ -182,12 +183,6 @@ TEST(ClaimMetrics, BidisperseForceTrends) {
     const Row s = judge({kBiNames, "force_R1_peak_bi_spread_vs_slope", "trend"}, c);
     EXPECT_EQ(s.status, st::kPass);
     EXPECT_NEAR(*s.ours, 60.0 / 3.0, 1e-12);
-    // Peaks and impulses rise with the 16 mm fraction at both slopes: Spearman 1. With the
-    // PSD6 45 deg impulse set to 1: ranks (1, 2, 3, 0), sum d^2 = 12, rho = 1 - 72/60 < 0.
-    EXPECT_EQ(judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, c).status, st::kPass);
-    Cases falling = c;
-    falling["bi-psd6-a45-baffle"].summary["ts_impulse_R1"] = 1.0;
-    EXPECT_EQ(judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, falling).status, st::kFail);
     // R2 at 45 deg: PSD5/6 (100, 90 N) below PSD1/2 (120, 110 N); Spearman 45 deg -1 < 25 deg +1.
     const Row r2 = judge({kBiNames, "force_R2_peak_vs_psd", "trend"}, c);
     EXPECT_EQ(r2.status, st::kPass);
@@ -198,18 +193,86 @@ TEST(ClaimMetrics, BidisperseForceTrends) {
     EXPECT_EQ(judge({kBiNames, "force_R2_over_R1_impulse", "trend"}, c).status, st::kFail);
 }
 
-// fig7_bi_not_monotone judges two halves, the R1 peak's and the R1 impulse's rank correlation;
-// here the impulses rise at both slopes and the peak alone decides.
-TEST(ClaimMetrics, BidisperseR1PeakHalfDecidesAlone) {
+// fig7_bi_not_monotone: the R1 peaks of bi_forces() with a fall at both slopes, PSD5 below PSD2:
+// 25 deg (100, 120, 105, 130 N), a fall of 15/120 = 12.5 %; 45 deg (300, 360, 320, 380 N),
+// 40/360 = 11.1 %; both above Table 8's 8.5 % neighbour resolution. Ranks (1, 3, 2, 4): sum d^2
+// = 2, Spearman 1 - 12/60 = 0.8 > 0. The impulses rise at both slopes (Spearman 1).
+Cases bi_not_monotone() {
     Cases c = bi_forces();
-    // PSD6 at 45 deg drops to 250 N: peaks (300, 320, 340, 250), ranks (2, 3, 4, 1) against the
-    // 16 mm fractions' (1, 2, 3, 4), sum d^2 = 1 + 1 + 1 + 9 = 12, rho = 1 - 6 x 12 / 60 = -0.2
-    // (25 deg stays +1); the impulses still rank (1, 2, 3, 4) at both slopes: +1.
-    c["bi-psd6-a45-baffle"].summary["F_R1_peak"] = 250.0;
-    const Row r = judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, c);
-    EXPECT_EQ(r.status, st::kFail);
+    const char* psd[4] = {"psd1", "psd2", "psd5", "psd6"};
+    const double p25[4] = {100, 120, 105, 130}, p45[4] = {300, 360, 320, 380};
+    for (int i = 0; i < 4; ++i) {
+        c[std::string("bi-") + psd[i] + "-a25-baffle"].summary["F_R1_peak"] = p25[i];
+        c[std::string("bi-") + psd[i] + "-a45-baffle"].summary["F_R1_peak"] = p45[i];
+    }
+    return c;
+}
+const Records kTable8Tolerance = {
+    {{"source", "Table 8"}, {"quantity", "F_peak"}, {"relative", "0.085"}, {"absolute", ""}}};
+Row not_monotone(const Cases& c, const Records& tol = kTable8Tolerance) {
+    return judge({kBiNames, "force_R1_peak_vs_psd", "trend"}, c, nullptr, tol);
+}
+
+// "Does not develop monotonously": a sequence that falls by more than the resolution at every
+// slope passes; a monotone one fails, and so does one whose only fall is within the resolution.
+TEST(ClaimMetrics, BidisperseR1PeakNotMonotone) {
+    const Row r = not_monotone(bi_not_monotone());
+    EXPECT_EQ(r.status, st::kPass) << r.note;
     ASSERT_TRUE(r.ours);
-    EXPECT_NEAR(*r.ours, -0.2, 1e-12);  // the smaller peak correlation, shown
+    EXPECT_NEAR(*r.ours, 40.0 / 360.0, 1e-12);  // the smaller of the two slopes' falls
+    // bi_forces() rises at both slopes (100..103 N, 300..360 N): Spearman +1 everywhere, the
+    // sign criterion alone would pass it; it never falls.
+    const Row mono = not_monotone(bi_forces());
+    EXPECT_EQ(mono.status, st::kFail);
+    ASSERT_TRUE(mono.ours);
+    EXPECT_EQ(*mono.ours, 0.0);
+    // 45 deg falls 360 -> 340 N only, 5.6 % < 8.5 % (25 deg still 12.5 %): every slope must fall.
+    Cases small = bi_not_monotone();
+    small["bi-psd5-a45-baffle"].summary["F_R1_peak"] = 340.0;
+    EXPECT_EQ(not_monotone(small).status, st::kFail);
+    EXPECT_NEAR(*not_monotone(small).ours, 20.0 / 360.0, 1e-12);
+    // Without the resolution to judge the fall against, the claim is not judged.
+    EXPECT_EQ(not_monotone(bi_not_monotone(), {}).status, st::kNotJudged);
+}
+
+// The paper's own Table 8 R1 peaks pass: at every slope they fall below PSD3's by 11.8 %
+// (25 deg, 103.60 -> 91.42 N), 14.6 % (35 deg, 215.55 -> 184.02) and 9.1 % (45 deg, 380.78 ->
+// 346.21), and they correlate positively with the 16 mm fraction; impulses rising.
+TEST(ClaimMetrics, BidisperseR1PeakNotMonotoneOnTable8) {
+    const std::map<double, std::vector<double>> table8 = {
+        {25, {89.82, 90.82, 103.60, 99.55, 91.42, 94.90}},
+        {35, {184.91, 181.75, 215.55, 184.02, 202.86, 225.09}},
+        {45, {310.75, 337.33, 380.78, 346.21, 374.65, 395.39}}};
+    Cases c;
+    std::string names;
+    for (const auto& [a, f] : table8)
+        for (int k = 0; k < 6; ++k) {
+            const std::string n =
+                "bi-psd" + std::to_string(k + 1) + "-a" + std::to_string(int(a)) + "-baffle";
+            put(c, n, {{"F_R1_peak", f[size_t(k)]}, {"ts_impulse_R1", 10.0 + k}});
+            names += n + " ";
+        }
+    const Row r = judge({names, "force_R1_peak_vs_psd", "trend"}, c, nullptr, kTable8Tolerance);
+    EXPECT_EQ(r.status, st::kPass) << r.note;
+    ASSERT_TRUE(r.ours);
+    EXPECT_NEAR(*r.ours, (380.78 - 346.21) / 380.78, 1e-12);
+}
+
+// Its other two halves each decide alone on the non-monotone peaks: the peak's rank correlation
+// and the impulse's.
+TEST(ClaimMetrics, BidisperseR1PeakHalfDecidesAlone) {
+    // PSD6 at 45 deg drops to 250 N: peaks (300, 360, 320, 250), ranks (2, 4, 3, 1) against the
+    // 16 mm fractions' (1, 2, 3, 4), sum d^2 = 1 + 4 + 0 + 9 = 14, rho = 1 - 6 x 14 / 60 = -0.4
+    // (25 deg stays 0.8); its fall is 110/360, above the resolution; the impulses still rise.
+    Cases c = bi_not_monotone();
+    c["bi-psd6-a45-baffle"].summary["F_R1_peak"] = 250.0;
+    const Row r = not_monotone(c);
+    EXPECT_EQ(r.status, st::kFail);
+    EXPECT_NE(r.note.find("Spearman(16 mm fraction, F_R1_peak) -0.4"), std::string::npos) << r.note;
+    // The impulse half: PSD6's 45 deg impulse set to 1: ranks (2, 3, 4, 1), rho -0.2 < 0.
+    Cases falling = bi_not_monotone();
+    falling["bi-psd6-a45-baffle"].summary["ts_impulse_R1"] = 1.0;
+    EXPECT_EQ(not_monotone(falling).status, st::kFail);
 }
 
 // fig7b_R2_filtration judges two halves: at 45 deg PSD5/6 below PSD1-4, and the correlation with
@@ -291,8 +354,12 @@ std::map<std::string, Row> project_claims_show(const Cases& c,
                                                const std::map<std::string, double>& want) {
     const auto claims =
         bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
+    // The committed noise model serves the rows whose band is one run's scatter.
+    const auto noise = bb::report::noise::load_default();
+    EXPECT_TRUE(noise.has_value());
     std::map<std::string, Row> rows;
-    for (const auto& r : bb::report::claim_rows(claims, c, {}, nullptr)) rows[r.key] = r;
+    for (const auto& r : bb::report::claim_rows(claims, c, {}, nullptr, noise ? &*noise : nullptr))
+        rows[r.key] = r;
     for (const auto& [key, value] : want) {
         EXPECT_TRUE(rows.count(key)) << key;
         if (!rows.count(key)) continue;
@@ -356,19 +423,40 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
         {"fig2_baffle_Ed_pp_final energy_Ed_pp_final_frac", 0.428},
         {"fig2_baffle_Ed_pf_final energy_Ed_pf_final_frac", 0.309},
         {"fig2_baffle_Ed_pb_final energy_Ed_pb_final_frac", 0.015},
-        {"fig9_runup_start_time runup_start_time", 0.861},
         {"fig9_runup_peak_time runup_peak_time", 1.251},
-        {"fig6_static_share_d7_a25 static_share_R1_at_peak", 0.55},
         {"fig6_static_share_d16_a25 static_share_R1_at_peak", 0.04},
         {"fig6_dynamic_dominant dynamic_share_R1_impulse", 0.7},  // nearest the bound 0.5
-        {"fig8_psd2_fine_dominates force_species16_share_R1_at_peak", 0.3},
         {"fig8_psd4_fine_dominates force_species16_share_R1_at_peak", 0.45},
         {"fig8_psd5_coarse_dominates force_species16_share_R1_at_peak", 0.6},
         {"fig8_psd6_fine_considerable force_species8_share_R1_at_peak", 1 - 0.7},
         {"alpha_dyn_over_armanini_a25 alpha_dyn_over_armanini", 1.5 / (1 + 1.0 / 32)},
         {"fig4_large_vs_small_peak force_R1_peak_ratio_d16_over_d7", 250.0 / 160.0},
         {"fig5a_d16_over_d7_a25 force_R1_peak_ratio_d16_over_d7", 1.75}};
-    project_claims_show(c, want);
+    const auto rows = project_claims_show(c, want);
+    // Rows any plausible run meets are shown, not judged.
+    for (const auto& [key, shown] : std::map<std::string, double>{
+             {"fig6_static_share_d7_a25 static_share_R1_at_peak", 0.55},
+             {"fig8_psd2_fine_dominates force_species16_share_R1_at_peak", 0.3}}) {
+        const Row& r = rows.at(key);
+        EXPECT_EQ(r.status, st::kNotJudged) << key;
+        ASSERT_TRUE(r.ours) << key;
+        EXPECT_DOUBLE_EQ(*r.ours, shown) << key;
+    }
+    // fig2_baffle_Ed_pb_final is bounded from below too (Fig. 3b's 0.5 % less its rounding): a run
+    // whose baffles dissipate nothing fails it.
+    Cases lossless = c;
+    lossless["mono-d10-a35-baffle"].summary["E_d_pb_final_frac"] = 0.001;
+    for (const auto& r :
+         bb::report::claim_rows(bb::report::read_csv_records(std::string(BB_SOURCE_DIR) +
+                                                             "/reference_tables/claims.csv"),
+                                lossless, {}, nullptr))
+        if (r.key == "fig2_baffle_Ed_pb_final energy_Ed_pb_final_frac")
+            EXPECT_EQ(r.status, st::kFail);
+    // The run-up start time has no measured scatter (the noise model lacks t_runup_start): its
+    // band cannot be built, so it is not judged, and says why.
+    const Row& start = rows.at("fig9_runup_start_time runup_start_time");
+    EXPECT_EQ(start.status, st::kNotJudged);
+    EXPECT_NE(start.note.find("no noise model for t_runup_start"), std::string::npos) << start.note;
 }
 
 // The project's claims over all 30 monodisperse pairs, on values that rise case by case
@@ -411,3 +499,130 @@ TEST(ClaimMetrics, ProjectClaimsOverAllMonoPairs) {
 }
 
 }  // namespace
+
+// ---- bands from our noise ---------------------------------------------------------------------
+
+namespace {
+bb::report::noise::Model one_metric_noise(const std::string& metric, double sigma) {
+    bb::report::noise::Model m;
+    bb::report::noise::MetricNoise n;
+    n.variant = "baffle";
+    n.metric = metric;
+    n.pooled.sigma = sigma;
+    m.metrics.push_back(n);
+    return m;
+}
+}  // namespace
+
+// noise_approx: a published time of one run, 1.25 s printed to 0.01 s, against σ = 5 % of one
+// run: σ_d = √(2 × 0.05² + (0.01/√12/1.25)²) = 0.070748, band ± 2 σ_d × 1.25 = ± 0.17687 s.
+TEST(ClaimMetrics, NoiseApproxBandIsTwoSigmaOfTheDifferenceOfTwoRuns) {
+    const auto model = one_metric_noise("t_runup_peak", 0.05);
+    const Claim k{"mono-d10-a35-baffle", "runup_peak_time", "noise_approx", "1.25"};
+    auto at = [&](double t, const bb::report::noise::Model* m) {
+        Cases c;
+        put(c, "mono-d10-a35-baffle", {{"t_runup_peak", t}});
+        return judge(k, c, nullptr, {}, m);
+    };
+    const double half =
+        2 * std::sqrt(2 * 0.05 * 0.05 + std::pow(0.01 / std::sqrt(12.0) / 1.25, 2)) * 1.25;
+    EXPECT_NEAR(half, 0.17687, 1e-5);
+    const Row in = at(1.25 - half + 1e-4, &model);
+    EXPECT_EQ(in.status, st::kPass) << in.note;
+    ASSERT_TRUE(in.tolerance_value);
+    EXPECT_NEAR(*in.tolerance_value, half, 1e-12);
+    EXPECT_EQ(at(1.25 + half + 1e-4, &model).status, st::kFail);
+    EXPECT_EQ(at(1.25 - half - 1e-4, &model).status, st::kFail);
+    // Without a noise model for the metric there is no band: not judged, never a pass.
+    EXPECT_EQ(at(1.25, nullptr).status, st::kNotJudged);
+    const auto other = one_metric_noise("F_R1_peak", 0.05);
+    EXPECT_EQ(at(1.25, &other).status, st::kNotJudged);
+}
+
+// noise_less_than: a stated bound 0.5 and σ = 10 % of one run: every case below 0.5 × 1.2 = 0.6.
+// The paper's own Table 6 ratios 0.512 and 0.525 (7 and 8 mm at 30 deg) pass; 0.61 fails.
+TEST(ClaimMetrics, NoiseLessThanBoundIsWidenedByTwoSigmaOfOneRun) {
+    const auto model = one_metric_noise("R2_over_R1_force", 0.10);
+    const Claim k{"mono-d7-a30-baffle mono-d8-a30-baffle",
+                  "force_R2_over_R1_peak",
+                  "noise_less_than",
+                  "0.5",
+                  "",
+                  "0.5"};
+    auto with = [&](double a, double b) {
+        Cases c;
+        put(c, "mono-d7-a30-baffle", {{"R2_over_R1_force", a}});
+        put(c, "mono-d8-a30-baffle", {{"R2_over_R1_force", b}});
+        return judge(k, c, nullptr, {}, &model);
+    };
+    const Row paper = with(0.512, 0.525);
+    EXPECT_EQ(paper.status, st::kPass) << paper.note;
+    ASSERT_TRUE(paper.ours);
+    EXPECT_DOUBLE_EQ(*paper.ours, 0.525);  // the case nearest its bound
+    EXPECT_EQ(with(0.45, 0.599).status, st::kPass);
+    const Row over = with(0.45, 0.61);
+    EXPECT_EQ(over.status, st::kFail);
+    EXPECT_DOUBLE_EQ(*over.ours, 0.61);
+    // The printed bound alone would fail the paper's own table.
+    EXPECT_EQ(judge({k.cases, k.metric, "less_than", "0.5", "", "0.5"},
+                    [] {
+                        Cases c;
+                        put(c, "mono-d7-a30-baffle", {{"R2_over_R1_force", 0.512}});
+                        put(c, "mono-d8-a30-baffle", {{"R2_over_R1_force", 0.525}});
+                        return c;
+                    }())
+                  .status,
+              st::kFail);
+}
+
+// fig5b and conclusion5 as claims.csv writes them, on the paper's own Table 6 ratios R2/R1 (two
+// above the printed 0.5: 0.512 at 7 mm 30 deg, 0.525 at 8 mm 30 deg) and the committed noise
+// model: the paper passes its own claim; one case at 0.7 fails it.
+TEST(ClaimMetrics, ProjectR2AttenuationOnTheTable6Ratios) {
+    const auto t6 = bb::report::read_csv_records(std::string(BB_SOURCE_DIR) +
+                                                 "/reference_tables/table6_peak_force_mono.csv");
+    std::map<std::string, std::map<std::string, double>> f;
+    for (const auto& r : t6) {
+        const std::string d = r.at("diameter_mm"), a = r.at("slope_deg");
+        f["mono-d" + d + "-a" + a + "-baffle"][r.at("row")] = std::stod(r.at("value"));
+    }
+    Cases c;
+    double worst = 0;
+    for (const auto& [name, rows] : f) {
+        const double ratio = rows.at("R2") / rows.at("R1");
+        worst = std::max(worst, ratio);
+        put(c, name, {{"R2_over_R1_force", ratio}});
+    }
+    ASSERT_EQ(c.size(), 30u);
+    EXPECT_GT(worst, 0.52);  // the printed bound alone fails the paper
+    const auto claims =
+        bb::report::read_csv_records(std::string(BB_SOURCE_DIR) + "/reference_tables/claims.csv");
+    const auto noise = bb::report::noise::load_default();
+    ASSERT_TRUE(noise);
+    auto status = [&](const Cases& cases, const std::string& key) {
+        for (const auto& r : bb::report::claim_rows(claims, cases, {}, nullptr, &*noise))
+            if (r.key == key) return r.status;
+        return std::string("missing");
+    };
+    const std::string fig5b = "fig5b_R2_over_R1 force_R2_over_R1_peak",
+                      c5 = "conclusion5_R2_attenuation force_R2_over_R1_peak";
+    EXPECT_EQ(status(c, fig5b), st::kPass);
+    // Conclusion 5 also reads the mixtures: Table 8's R2/R1 (all below 0.5) added.
+    const auto t8 = bb::report::read_csv_records(std::string(BB_SOURCE_DIR) +
+                                                 "/reference_tables/table8_bi_force_runup.csv");
+    std::map<std::string, std::map<std::string, double>> g;
+    for (const auto& r : t8)
+        if (r.at("quantity") == "F_peak") {
+            std::string psd = r.at("psd");
+            for (auto& ch : psd) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+            g["bi-" + psd + "-a" + r.at("slope_deg") + "-baffle"][r.at("row")] =
+                std::stod(r.at("value"));
+        }
+    for (const auto& [name, rows] : g)
+        put(c, name, {{"R2_over_R1_force", rows.at("R2") / rows.at("R1")}});
+    ASSERT_EQ(c.size(), 48u);
+    EXPECT_EQ(status(c, c5), st::kPass);
+    c["mono-d10-a35-baffle"].summary["R2_over_R1_force"] = 0.7;
+    EXPECT_EQ(status(c, fig5b), st::kFail);
+    EXPECT_EQ(status(c, c5), st::kFail);
+}
