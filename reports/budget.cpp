@@ -246,6 +246,12 @@ Budget judge(const std::vector<Summaries>& replicas, const std::vector<std::stri
         }
         out.cells.push_back(std::move(c));
     }
+    // By case in the order of `stems`, then table.
+    auto rank = [&](const std::string& stem) {
+        return std::find(stems.begin(), stems.end(), stem) - stems.begin();
+    };
+    std::stable_sort(out.cells.begin(), out.cells.end(),
+                     [&](const Cell& a, const Cell& b) { return rank(a.stem) < rank(b.stem); });
     // Stability of each alternative's effect per quantity across the budget cases.
     std::map<std::pair<std::string, std::string>, std::map<std::string, std::vector<double>>> by;
     for (const auto& c : out.cells)
@@ -292,6 +298,7 @@ std::string render_text(const Budget& b) {
     t += "\nreplicas:";
     for (const auto& s : b.replicas) t += " " + s;
     t += "\nnoise model: profile " + b.noise_profile + "\n";
+    if (!b.made_with.empty()) t += "made with: " + b.made_with + "\n";
     t +=
         "offset o = mean (ours - paper) / |paper| +- s_o; effects e in units of |paper| with their "
         "95 % t-interval; * = interval excludes 0\n\n";
@@ -311,6 +318,10 @@ std::string render_text(const Budget& b) {
         if (c.left) t += "; left " + pct(*c.left) + " +- " + pct(2 * c.s_offset, "%.1f %%");
         t += "\n         ";
         for (const auto& e : c.effects) {
+            // An alternative that does not touch the cell's metric (every paired effect 0).
+            if (!e.paired.empty() &&
+                std::all_of(e.paired.begin(), e.paired.end(), [](double x) { return x == 0; }))
+                continue;
             std::string v =
                 e.mean ? pct(e.mean->mean) : (e.paired.empty() ? "—" : pct(e.paired[0]) + "?");
             if (e.mean && std::isfinite(e.mean->low))
@@ -380,11 +391,93 @@ json::Value to_json(const Budget& b) {
     json::Array stems, reps;
     for (const auto& s : b.stems) stems.push_back(s);
     for (const auto& s : b.replicas) reps.push_back(s);
-    return json::Object{{"cases", stems},
-                        {"replicas", reps},
-                        {"noise_profile", b.noise_profile},
-                        {"cells", cells},
-                        {"stability", stab}};
+    return json::Object{
+        {"cases", stems},           {"replicas", reps}, {"noise_profile", b.noise_profile},
+        {"made_with", b.made_with}, {"cells", cells},   {"stability", stab}};
+}
+
+namespace {
+
+struct SectionRow {
+    std::string stem, cell, offset, verdict, detail;
+};
+
+std::vector<SectionRow> section_rows(const json::Value& b, std::map<std::string, int>& counts) {
+    std::vector<SectionRow> out;
+    for (const auto& c : b.at("cells").array()) {
+        const std::string v = c.at("verdict").string();
+        ++counts[v];
+        if (v == verdict::kAgrees) continue;
+        SectionRow r;
+        const std::string name = c.at("case").string();
+        r.stem = name;
+        r.cell = c.at("source").string() + " " + c.at("quantity").string();
+        r.offset =
+            pct(c.at("offset").number()) + " ± " + pct(2 * c.at("s_offset").number(), "%.1f %%");
+        r.verdict = v;
+        if (!c.at("by").string().empty()) r.detail = "by " + c.at("by").string();
+        if (c.has("left") && c.at("left").is_number())
+            r.detail += "; left " + pct(c.at("left").number());
+        // The largest resolved effect, whatever its sign: what moves this cell most.
+        double best = 0;
+        std::string best_label;
+        for (const auto& e : c.at("effects").array())
+            if (e.at("resolved").boolean() && std::fabs(e.at("mean").number()) > std::fabs(best)) {
+                best = e.at("mean").number();
+                best_label = e.at("alternative").string();
+            }
+        if (!best_label.empty())
+            r.detail += (r.detail.empty() ? "" : "; ") + std::string("largest effect ") +
+                        best_label + " " + pct(best);
+        out.push_back(r);
+    }
+    return out;
+}
+
+std::string intro(const json::Value& b, const std::string& source) {
+    std::string cases;
+    for (const auto& c : b.at("cases").array()) cases += (cases.empty() ? "" : ", ") + c.string();
+    std::string reps;
+    for (const auto& r : b.at("replicas").array()) reps += (reps.empty() ? "" : ", ") + r.string();
+    return "The error budget (" + source +
+           "; rule: experiments/budget/README.md) reads every table cell of " + cases +
+           " by default and under each recorded metric alternative, on the same runs (" + reps +
+           "). An offset (± 2 s_o, our noise and the paper's) that is within the noise agrees; "
+           "the others are explained, partly explained or not explained by an alternative or "
+           "the fidelity. Cells that agree are counted, not listed.";
+}
+
+}  // namespace
+
+std::string markdown_of(const json::Value& b, const std::string& source) {
+    std::map<std::string, int> counts;
+    const auto rows = section_rows(b, counts);
+    std::string md = intro(b, source) + "\n\n";
+    for (const auto& [v, n] : counts) md += "- " + v + ": " + std::to_string(n) + "\n";
+    md += "\n| case | cell | offset | verdict | what moves it |\n|---|---|---|---|---|\n";
+    for (const auto& r : rows)
+        md += "| " + md_escape(r.stem) + " | " + md_escape(r.cell) + " | " + r.offset + " | " +
+              r.verdict + " | " + md_escape(r.detail) + " |\n";
+    return md;
+}
+
+std::string html_of(const json::Value& b, const std::string& source) {
+    std::map<std::string, int> counts;
+    const auto rows = section_rows(b, counts);
+    std::string h = "<p>" + html_escape(intro(b, source)) + "</p>\n<ul>";
+    for (const auto& [v, n] : counts)
+        h += "<li>" + html_escape(v) + ": " + std::to_string(n) + "</li>";
+    h += "</ul>\n<table><tr><th>case</th><th>cell</th><th>offset</th><th>verdict</th><th>what "
+         "moves it</th></tr>\n";
+    for (const auto& r : rows)
+        h += "<tr><td>" + html_escape(r.stem) + "</td><td>" + html_escape(r.cell) + "</td><td>" +
+             html_escape(r.offset) + "</td><td>" + html_escape(r.verdict) + "</td><td>" +
+             html_escape(r.detail) + "</td></tr>\n";
+    return h + "</table>\n";
+}
+
+std::string default_path() {
+    return (fs::path(BB_SOURCE_DIR) / "experiments" / "budget" / "budget.json").string();
 }
 
 }  // namespace bb::report::budget

@@ -75,6 +75,7 @@ struct Budget {
     std::vector<Cell> cells;
     std::vector<Stability> stability;
     std::string noise_profile;
+    std::string made_with;  // the command that regenerates it
 };
 
 // The budget of `replicas` (one Summaries per seed, same cases) by the rule of
@@ -85,5 +86,13 @@ Budget judge(const std::vector<Summaries>& replicas, const std::vector<std::stri
 
 std::string render_text(const Budget& b);
 json::Value to_json(const Budget& b);
+
+// The report's section "Why we differ across the envelope" from a written budget.json: per case
+// the cells that do not agree, with offset, verdict and what explains it, and the counts.
+// `source` names the file as the report shows it.
+std::string markdown_of(const json::Value& budget, const std::string& source);
+std::string html_of(const json::Value& budget, const std::string& source);
+// experiments/budget/budget.json of the source tree, when it exists.
+std::string default_path();
 
 }  // namespace bb::report::budget

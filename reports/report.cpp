@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 
+#include "budget.hpp"
 #include "io/atomic_write.hpp"
 #include "io/error.hpp"
 #include "io/json.hpp"
@@ -163,6 +164,15 @@ Inputs load_inputs(const Options& opt) {
         in.noise = noise::from_json(json::parse_file(opt.noise_file), opt.noise_file);
     in.trade = find_tradeoffs(opt.results_dir, opt.committed_tradeoff_dir);
     if (in.noise) in.trade.noise = std::make_shared<const noise::Model>(*in.noise);
+    if (opt.budget_file != "none") {
+        const std::string bp = opt.budget_file.empty() ? budget::default_path() : opt.budget_file;
+        if (std::filesystem::exists(bp)) {
+            in.budget = json::parse_file(bp);
+            in.budget_source = opt.budget_file.empty() ? "experiments/budget/budget.json" : bp;
+        } else if (!opt.budget_file.empty()) {
+            throw UserError("no error budget '" + bp + "' (bafflebench budget --out writes one)");
+        }
+    }
     in.conditions = run_conditions(in.cases, in.trade);
     in.convergence = force_convergence(in.trade);
     return in;

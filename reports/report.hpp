@@ -44,6 +44,9 @@ struct Options {
     // The noise model (noise.hpp) for the second verdict. Empty: experiments/noise/
     // noise_model.json of the source tree when it exists; "none": no noise verdict.
     std::string noise_file;
+    // The error budget (budget.hpp) for "Why we differ across the envelope". Empty:
+    // experiments/budget/budget.json of the source tree when it exists; "none": no section.
+    std::string budget_file;
 };
 
 // ---- results files ---------------------------------------------------------------------------

@@ -277,8 +277,18 @@ void register_budget_command(CLI::App& app) {
                  report::noise::paired_bias({a.second, a.first}, {b.second, b.first}, names))
                 bias[m.metric] = m;
         }
-        const auto budget =
-            report::budget::judge(reps, labels, stems, ref::reference_dir(), model, bias);
+        auto budget = report::budget::judge(reps, labels, stems, ref::reference_dir(), model, bias);
+        // The command, with each folder named by what made it (no machine's path).
+        budget.made_with = "bafflebench budget --set " + o->set;
+        for (const auto& l : labels) budget.made_with += " --replica " + l + "=DIR_" + l;
+        for (size_t k = 0; k < o->bias.size(); ++k) {
+            const auto [label, path] = split(o->bias[k], "--bias");
+            budget.made_with += std::string(k == 0 ? " --bias " : " ") + label + "=" +
+                                (path.rfind('/', 0) == 0 ? "DIR_" + label : path);
+        }
+        budget.made_with += " (DIR_seedK: bafflebench sweep --set " + o->set +
+                            " --fidelity quick --seed K --out DIR_seedK; DIR_fast: bafflebench "
+                            "sweep --set bias --fidelity fast --out DIR_fast, when given)";
         const std::string text = report::budget::render_text(budget);
         if (o->out.empty()) {
             std::cout << text;
@@ -319,6 +329,9 @@ void register_report_commands(CLI::App& app) {
     cmd->add_option("--noise", opt->noise_file,
                     "noise model for the second verdict (default: experiments/noise/"
                     "noise_model.json when it exists; 'none': no noise verdict)");
+    cmd->add_option("--budget", opt->budget_file,
+                    "error budget for \"Why we differ across the envelope\" (default: "
+                    "experiments/budget/budget.json when it exists; 'none': no section)");
     cmd->add_flag("!--no-plots", opt->plots, "skip the matplotlib plots");
     cmd->callback([opt] {
         const OutLock lock(opt->out_dir);

@@ -30,6 +30,8 @@ struct Inputs {
     Convergence convergence;            // from the trade study
     WhyDiffer why;                      // from the judged rows and the trade study (after judging)
     std::optional<noise::Model> noise;  // the second verdict's noise model, when there is one
+    std::optional<json::Value> budget;  // the error budget (budget.json), when there is one
+    std::string budget_source;          // its path as the report shows it
 };
 
 struct Plot {

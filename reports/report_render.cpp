@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "budget.hpp"
 #include "psi_normalisation.hpp"
 #include "report_internal.hpp"
 #include "summary_stats.hpp"
@@ -411,6 +412,9 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
        << tradeoff_markdown(in.trade, plots.trade_figures, plots.message);
     md << "\n## A force that converges\n\n" << convergence_markdown(in.convergence);
     md << "\n## Why we differ (10 mm at 35°)\n\n" << why_differ_markdown(in.why);
+    if (in.budget)
+        md << "\n## Why we differ across the envelope (error budget)\n\n"
+           << budget::markdown_of(*in.budget, in.budget_source);
     md_fit(in.fit, md);
     md << "\n### Ψ by normalisation\n\n" << psi_markdown(psi_by_size(in.cases));
     md << "\n## Plots\n\n";
@@ -449,6 +453,9 @@ std::string render_html(const Options& opt, const Inputs& in, const Outcome& res
     h << "<h2 id=\"force-convergence\">A force that converges</h2>\n"
       << convergence_html(in.convergence);
     h << "<h2 id=\"why-we-differ\">Why we differ (10 mm at 35°)</h2>\n" << why_differ_html(in.why);
+    if (in.budget)
+        h << "<h2 id=\"error-budget\">Why we differ across the envelope (error budget)</h2>\n"
+          << budget::html_of(*in.budget, in.budget_source);
     html_fit(in.fit, h);
     h << "<h3 id=\"psi-normalisation\">Ψ by normalisation</h3>\n"
       << psi_html(psi_by_size(in.cases));

@@ -490,6 +490,15 @@ Comparison compare_with_reference(const CompareRequest& r) {
     t = "results '" + r.results_dir + "'" +
         (r.seed > 0 ? " (packing seed " + std::to_string(r.seed) + ")" : std::string()) +
         " against the reference '" + r.reference_out + "' (" + fidelity + "):\n";
+    // A reference whose rerun is pending was made by another engine or other definitions: its
+    // numbers are another realisation, to be met within the noise, not the same numbers.
+    if (const auto pending = reference_pending(r.reference_out); !pending.empty()) {
+        t += "  NOTE: this reference is stale until its pending rerun (pending.json):";
+        for (const auto& [k, why] : pending) t += " " + k + ";";
+        t += " expect \"within\", not \"the same number\"; the judge of a changed engine is "
+             "`bafflebench noise --equivalence reference=" +
+             (fs::path(r.reference_out) / "cases.csv").string() + " new=" + r.results_dir + "`\n";
+    }
     std::snprintf(b, sizeof b,
                   "  %d case(s) compared; %d of the reference's cases have no current result "
                   "there\n",

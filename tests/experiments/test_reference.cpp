@@ -127,6 +127,15 @@ TEST(Reference, CompareJudgesEachMetricAgainstTheRealisationBand) {
     EXPECT_EQ(line.rfind("  mono-d10-a35-free ", 0), 0u) << c.text;
     EXPECT_NE(line.find(" u_f_max "), std::string::npos) << c.text;
     EXPECT_NE(line.find("+10.0 % (band 6.0 %)"), std::string::npos) << c.text;
+    EXPECT_EQ(c.text.find("pending rerun"), std::string::npos) << c.text;
+    // A reference whose rerun is pending says so, and names the judge of a changed engine.
+    std::ofstream(ref / "pending.json") << R"({"stale": {"engine_physics": "roundings"}})";
+    const std::string pend = exp::compare_with_reference(q).text;
+    EXPECT_NE(pend.find("stale until its pending rerun (pending.json): engine_physics;"),
+              std::string::npos)
+        << pend;
+    EXPECT_NE(pend.find("noise --equivalence"), std::string::npos) << pend;
+    fs::remove(ref / "pending.json");
 
     // The same, machine-readable: one record per metric with its verdict.
     EXPECT_EQ(c.json.at("counts").at("outside").number(), 1);

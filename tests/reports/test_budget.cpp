@@ -120,3 +120,21 @@ TEST(Budget, AnEffectTheSameInTwoCasesIsStable) {
     EXPECT_TRUE(saw_u);
     EXPECT_TRUE(saw_h);
 }
+
+// The report's section lists the cells that do not agree, with what explains them, and counts
+// the others.
+TEST(Budget, TheReportSectionListsWhatDoesNotAgree) {
+    const auto s1 = seed("mono-d10-a35", 1.10 * kUf, 1.00 * kUf, 1.01 * kHf, 1.01 * kHf);
+    const auto s2 = seed("mono-d10-a35", 1.11 * kUf, 1.005 * kUf, 1.00 * kHf, 1.00 * kHf);
+    const budget::Budget b = budget::judge({s1, s2}, {"seed1", "seed2"}, {"mono-d10-a35"},
+                                           ref::reference_dir(), model(0.01, 0.02), {});
+    const std::string md = budget::markdown_of(budget::to_json(b), "budget.json");
+    EXPECT_NE(md.find("| mono-d10-a35-free | Table 3 u_f_max | +10.5 % ± 2.5 % | explained | by "
+                      "m1_side=downstream"),
+              std::string::npos)
+        << md;
+    EXPECT_EQ(md.find("Table 3 h_f_max"), std::string::npos) << md;  // it agrees
+    EXPECT_NE(md.find("- agrees: "), std::string::npos) << md;
+    const std::string html = budget::html_of(budget::to_json(b), "budget.json");
+    EXPECT_NE(html.find("<td>explained</td>"), std::string::npos) << html;
+}
