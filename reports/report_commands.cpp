@@ -70,6 +70,25 @@ class OutLock {
   private:
     int fd_ = -1;
 };
+
+// LABEL=PATH of option `opt`: refused by name when malformed or when PATH does not exist.
+report::noise::ReplicaSource label_path(const std::string& r, const std::string& opt) {
+    const auto eq = r.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
+        throw UserError(opt + " '" + r + "': expected LABEL=PATH");
+    const std::string path = r.substr(eq + 1);
+    if (!std::filesystem::exists(path))
+        throw UserError(opt + " '" + r + "': no such file or folder '" + path + "'");
+    return {path, r.substr(0, eq)};
+}
+
+// The noise model at `path` (empty: the committed one).
+report::noise::Model noise_model_at(const std::string& path) {
+    const std::string p = path.empty() ? report::noise::default_path() : path;
+    if (!std::filesystem::exists(p))
+        throw UserError("no noise model '" + p + "' (bafflebench noise --out writes one)");
+    return report::noise::from_json(json::parse_file(p), p);
+}
 }  // namespace
 
 // `bafflebench noise`: the noise model from seed replicas, or the noise verdicts of a diff.json.
@@ -115,53 +134,28 @@ void register_noise_command(CLI::App& app) {
         "with --verdicts: the noise model (default: experiments/noise/noise_model.json)");
     cmd->callback([o] {
         if (!o->equivalence.empty()) {
-            std::vector<report::noise::ReplicaSource> two;
-            for (const auto& r : o->equivalence) {
-                const auto eq = r.find('=');
-                if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
-                    throw UserError("--equivalence '" + r + "': expected LABEL=PATH");
-                const std::string path = r.substr(eq + 1);
-                if (!std::filesystem::exists(path))
-                    throw UserError("--equivalence '" + r + "': no such file or folder '" + path +
-                                    "'");
-                two.push_back({path, r.substr(0, eq)});
-            }
-            const std::string mpath = o->model.empty() ? report::noise::default_path() : o->model;
-            if (!std::filesystem::exists(mpath)) throw UserError("no noise model '" + mpath + "'");
-            const auto model = report::noise::from_json(json::parse_file(mpath), mpath);
+            const auto ref = label_path(o->equivalence[0], "--equivalence");
+            const auto now = label_path(o->equivalence[1], "--equivalence");
+            const auto model = noise_model_at(o->model);
             std::vector<std::string> names;
             for (const auto& c : exp::all_cases()) names.push_back(c.name);
-            const auto e = report::noise::equivalence(two[0], two[1], names, model);
-            std::cout << report::noise::render_equivalence_text(e, two[0].label, two[1].label);
+            const auto e = report::noise::equivalence(ref, now, names, model);
+            std::cout << report::noise::render_equivalence_text(e, ref.label, now.label);
             std::cout.flush();
             if (!e.pass()) throw UserError("not equivalent (above)");
             return;
         }
         if (!o->bias.empty()) {
-            std::vector<report::noise::ReplicaSource> two;
-            std::vector<std::string> labels;
-            for (const auto& r : o->bias) {
-                const auto eq = r.find('=');
-                if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
-                    throw UserError("--bias '" + r + "': expected LABEL=PATH");
-                const std::string path = r.substr(eq + 1);
-                if (!std::filesystem::exists(path))
-                    throw UserError("--bias '" + r + "': no such file or folder '" + path + "'");
-                two.push_back({path, r.substr(0, eq)});
-                labels.push_back(r.substr(0, eq));
-            }
+            const auto base = label_path(o->bias[0], "--bias");
+            const auto against = label_path(o->bias[1], "--bias");
             std::vector<std::string> names;
             for (const auto& c : exp::case_set({o->set})) names.push_back(c.name);
             std::cout << report::noise::render_bias_text(
-                report::noise::paired_bias(two[0], two[1], names), labels[0], labels[1]);
+                report::noise::paired_bias(base, against, names), base.label, against.label);
             return;
         }
         if (!o->verdicts.empty()) {
-            const std::string path = o->model.empty() ? report::noise::default_path() : o->model;
-            if (!std::filesystem::exists(path))
-                throw UserError("no noise model '" + path +
-                                "' (bafflebench noise --out writes one)");
-            const auto model = report::noise::from_json(json::parse_file(path), path);
+            const auto model = noise_model_at(o->model);
             const auto rows =
                 report::noise::rejudge_diff(o->verdicts, ref::reference_dir(), &model);
             std::cout << "# Noise verdicts of " << o->verdicts
@@ -178,12 +172,8 @@ void register_noise_command(CLI::App& app) {
         std::string made = "bafflebench noise --set " + o->set + " --profile " + o->profile;
         std::string made_dirs;
         for (const auto& r : o->replicas) {
-            const auto eq = r.find('=');
-            if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
-                throw UserError("--replica '" + r + "': expected LABEL=PATH");
-            const std::string label = r.substr(0, eq), path = r.substr(eq + 1);
-            if (!std::filesystem::exists(path))
-                throw UserError("--replica '" + r + "': no such file or folder '" + path + "'");
+            const auto lp = label_path(r, "--replica");
+            const std::string label = lp.label, path = lp.path;
             // A label seedK names the sweep that made a results folder: --seed K.
             const bool csv = std::filesystem::path(path).extension() == ".csv";
             const std::string seed = label.rfind("seed", 0) == 0 && label.size() > 4
@@ -242,16 +232,6 @@ void register_budget_command(CLI::App& app) {
                     "the noise model (default: experiments/noise/noise_model.json)");
     cmd->add_option("--out", o->out, "folder for budget.txt and budget.json (default: print)");
     cmd->callback([o] {
-        auto split = [](const std::string& r, const char* opt) {
-            const auto eq = r.find('=');
-            if (eq == std::string::npos || eq == 0 || eq + 1 == r.size())
-                throw UserError(std::string(opt) + " '" + r + "': expected LABEL=PATH");
-            const std::string path = r.substr(eq + 1);
-            if (!std::filesystem::exists(path))
-                throw UserError(std::string(opt) + " '" + r + "': no such file or folder '" + path +
-                                "'");
-            return std::make_pair(r.substr(0, eq), path);
-        };
         std::vector<std::string> stems;
         for (const auto& c : exp::case_set({o->set})) {
             const std::string stem = c.name.substr(0, c.name.rfind('-'));
@@ -260,31 +240,26 @@ void register_budget_command(CLI::App& app) {
         std::vector<report::budget::Summaries> reps;
         std::vector<std::string> labels;
         for (const auto& r : o->replicas) {
-            const auto [label, path] = split(r, "--replica");
-            reps.push_back(report::budget::read_replica(path, stems));
-            labels.push_back(label);
+            const auto lp = label_path(r, "--replica");
+            reps.push_back(report::budget::read_replica(lp.path, stems));
+            labels.push_back(lp.label);
         }
-        const std::string mpath = o->model.empty() ? report::noise::default_path() : o->model;
-        if (!std::filesystem::exists(mpath))
-            throw UserError("no noise model '" + mpath + "' (bafflebench noise --out writes one)");
-        const auto model = report::noise::from_json(json::parse_file(mpath), mpath);
+        const auto model = noise_model_at(o->model);
         report::budget::Bias bias;
         if (!o->bias.empty()) {
-            const auto a = split(o->bias[0], "--bias"), b = split(o->bias[1], "--bias");
+            const auto a = label_path(o->bias[0], "--bias"), b = label_path(o->bias[1], "--bias");
             std::vector<std::string> names;
             for (const auto& c : exp::case_set({"bias"})) names.push_back(c.name);
-            for (auto& m :
-                 report::noise::paired_bias({a.second, a.first}, {b.second, b.first}, names))
-                bias[m.metric] = m;
+            for (auto& m : report::noise::paired_bias(a, b, names)) bias[m.metric] = m;
         }
         auto budget = report::budget::judge(reps, labels, stems, ref::reference_dir(), model, bias);
         // The command, with each folder named by what made it (no machine's path).
         budget.made_with = "bafflebench budget --set " + o->set;
         for (const auto& l : labels) budget.made_with += " --replica " + l + "=DIR_" + l;
         for (size_t k = 0; k < o->bias.size(); ++k) {
-            const auto [label, path] = split(o->bias[k], "--bias");
-            budget.made_with += std::string(k == 0 ? " --bias " : " ") + label + "=" +
-                                (path.rfind('/', 0) == 0 ? "DIR_" + label : path);
+            const auto lp = label_path(o->bias[k], "--bias");
+            budget.made_with += std::string(k == 0 ? " --bias " : " ") + lp.label + "=" +
+                                (lp.path.rfind('/', 0) == 0 ? "DIR_" + lp.label : lp.path);
         }
         budget.made_with += " (DIR_seedK: bafflebench sweep --set " + o->set +
                             " --fidelity quick --seed K --out DIR_seedK; DIR_fast: bafflebench "
