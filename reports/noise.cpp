@@ -389,6 +389,78 @@ std::string render_equivalence_text(const Equivalence& e, const std::string& ref
     return t;
 }
 
+json::Value bias_to_json(const std::vector<MetricBias>& bias, const std::string& base_label,
+                         const std::string& against_label, const std::string& made_with) {
+    json::Array a;
+    for (const auto& b : bias) {
+        json::Array cases, diffs;
+        for (const auto& c : b.cases) cases.push_back(c);
+        for (double d : b.differences) diffs.push_back(d);
+        json::Object o{
+            {"variant", b.variant}, {"metric", b.metric}, {"cases", cases}, {"differences", diffs}};
+        if (b.mean) {
+            o["mean"] = b.mean->mean;
+            o["low"] = b.mean->low;
+            o["high"] = b.mean->high;
+            o["sd"] = b.mean->sd;
+        }
+        a.push_back(o);
+    }
+    return json::Object{
+        {"_comment", "quick's bias against fast: " + base_label + " / " + against_label +
+                         " - 1 per metric, paired by case and "
+                         "seed, mean with its 95 % Student-t interval "
+                         "(experiments/noise/README.md)"},
+        {"base", base_label},
+        {"against", against_label},
+        {"made_with", made_with},
+        {"metrics", a}};
+}
+
+std::vector<MetricBias> bias_from_json(const json::Value& v) {
+    std::vector<MetricBias> out;
+    for (const auto& m : v.at("metrics").array("metrics")) {
+        MetricBias b;
+        b.variant = m.at("variant").string("variant");
+        b.metric = m.at("metric").string("metric");
+        for (const auto& c : m.at("cases").array("cases")) b.cases.push_back(c.string("case"));
+        for (const auto& d : m.at("differences").array("differences"))
+            b.differences.push_back(d.number("difference"));
+        if (m.has("mean")) {
+            MeanInterval mi;
+            mi.n = static_cast<int>(b.differences.size());
+            mi.mean = m.at("mean").number("mean");
+            mi.low = m.at("low").number("low");
+            mi.high = m.at("high").number("high");
+            mi.sd = m.get("sd", NAN);
+            b.mean = mi;
+        }
+        out.push_back(std::move(b));
+    }
+    return out;
+}
+
+std::string default_bias_path() {
+    return (fs::path(BB_SOURCE_DIR) / "experiments" / "noise" / "fidelity_bias.json").string();
+}
+
+std::string bias_cell(const ErrorStats& s, const std::vector<MetricBias>* bias) {
+    if (!bias) return "—";
+    for (const auto& b : *bias) {
+        if (b.metric != s.metric || b.variant != s.variant || !b.mean) continue;
+        char t[96];
+        if (s.mean)
+            std::snprintf(t, sizeof t, "%+.1f [%+.1f, %+.1f]; %+.1f", 100 * b.mean->mean,
+                          100 * b.mean->low, 100 * b.mean->high,
+                          100 * ((1 + *s.mean) / (1 + b.mean->mean) - 1));
+        else
+            std::snprintf(t, sizeof t, "%+.1f [%+.1f, %+.1f]; —", 100 * b.mean->mean,
+                          100 * b.mean->low, 100 * b.mean->high);
+        return t;
+    }
+    return "—";
+}
+
 std::string render_bias_text(const std::vector<MetricBias>& bias, const std::string& base_label,
                              const std::string& against_label) {
     std::string t = "# Fidelity bias: " + base_label + " / " + against_label +
@@ -659,10 +731,11 @@ std::string verdict_table_text(const std::vector<ErrorStats>& stats) {
     return t;
 }
 
-std::string verdict_table_markdown(const std::vector<ErrorStats>& stats) {
+std::string verdict_table_markdown(const std::vector<ErrorStats>& stats,
+                                   const std::vector<MetricBias>* bias) {
     std::string t =
         "| table | quantity | cells | consistent at 2σ | typical σ_d | mean offset [95 % CI] | "
-        "quick's bias against paper fidelity | offset at paper fidelity | verdict (at our "
+        "quick's bias against fast | offset at fast | verdict (at our "
         "profile) |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : stats) {
         const std::string cons =
@@ -670,7 +743,14 @@ std::string verdict_table_markdown(const std::vector<ErrorStats>& stats) {
                            : "—";
         t += "| " + s.group + " | " + s.quantity + " | " + std::to_string(s.compared) + " | " +
              cons + " | " + (s.sigma_d_median ? pct(s.sigma_d_median, "%.1f") + " %" : "—") +
-             " | " + ci_text(s) + " | not measured yet | — | " + words(s) + " |\n";
+             " | " + ci_text(s) + " | " +
+             [&] {
+                 std::string c = bias_cell(s, bias);
+                 const auto semi = c.find("; ");
+                 return semi == std::string::npos ? c + " | —"
+                                                  : c.substr(0, semi) + " | " + c.substr(semi + 2);
+             }() +
+             " | " + words(s) + " |\n";
     }
     return t;
 }

@@ -104,6 +104,15 @@ std::vector<MetricBias> paired_bias(const ReplicaSource& base, const ReplicaSour
                                     const std::vector<std::string>& cases);
 std::string render_bias_text(const std::vector<MetricBias>& bias, const std::string& base_label,
                              const std::string& against_label);
+// The committed fidelity bias (experiments/noise/fidelity_bias.json): the pairs' differences
+// and intervals, with the labels and the command that made it.
+json::Value bias_to_json(const std::vector<MetricBias>& bias, const std::string& base_label,
+                         const std::string& against_label, const std::string& made_with);
+std::vector<MetricBias> bias_from_json(const json::Value& v);
+std::string default_bias_path();
+// The first screen's cell for a quantity: quick's bias against fast, b [low, high], and the mean
+// offset it would have at fast, (1 + o) / (1 + b) - 1; "—" without a bias for the metric.
+std::string bias_cell(const ErrorStats& s, const std::vector<MetricBias>* bias);
 
 // The equivalence check of a bit-moving engine change (experiments/noise/README.md): per cell
 // z = d / (√2 σ) of `now` against `ref` (the same case and seed, another engine), the count
@@ -156,6 +165,7 @@ std::vector<Row> rejudge_diff(const std::string& diff_json, const std::string& r
 
 // The per-quantity table against our noise, as text (noise-verdicts.txt) and Markdown.
 std::string verdict_table_text(const std::vector<ErrorStats>& stats);
-std::string verdict_table_markdown(const std::vector<ErrorStats>& stats);
+std::string verdict_table_markdown(const std::vector<ErrorStats>& stats,
+                                   const std::vector<MetricBias>* bias = nullptr);
 
 }  // namespace bb::report::noise

@@ -164,6 +164,8 @@ Inputs load_inputs(const Options& opt) {
         in.noise = noise::from_json(json::parse_file(opt.noise_file), opt.noise_file);
     in.trade = find_tradeoffs(opt.results_dir, opt.committed_tradeoff_dir);
     if (in.noise) in.trade.noise = std::make_shared<const noise::Model>(*in.noise);
+    if (in.noise && std::filesystem::exists(noise::default_bias_path()))
+        in.bias = noise::bias_from_json(json::parse_file(noise::default_bias_path()));
     if (opt.budget_file != "none") {
         const std::string bp = opt.budget_file.empty() ? budget::default_path() : opt.budget_file;
         if (std::filesystem::exists(bp)) {

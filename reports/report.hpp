@@ -186,10 +186,11 @@ struct ErrorStats {
     std::string group;     // "Table 3" .. "Table 8"
     std::string quantity;  // the cell's quantity and row: "u_f_max", "F_peak R1"
     std::string unit;
-    std::string band;  // the tolerance as the rows show it ("±6 % rel or ±0.005 abs")
-    int cells = 0;     // rows of this table and quantity
-    int compared = 0;  // rows judged pass or fail (ours and published finite)
-    int within = 0;    // rows judged pass
+    std::string band;             // the tolerance as the rows show it ("±6 % rel or ±0.005 abs")
+    std::string metric, variant;  // the results metric its cells read, and its run (free|baffle)
+    int cells = 0;                // rows of this table and quantity
+    int compared = 0;             // rows judged pass or fail (ours and published finite)
+    int within = 0;               // rows judged pass
     // Over the compared rows; absent when none was compared.
     std::optional<double> median, q1, q3, min, max;
     // The noise verdict's counts, and the mean signed relative error with its 95 % Student-t

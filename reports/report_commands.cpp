@@ -112,7 +112,8 @@ void register_noise_command(CLI::App& app) {
     cmd->add_option("--profile", o->profile, "the fidelity profile the replicas ran at")
         ->capture_default_str();
     cmd->add_option("--out", o->out,
-                    "folder for noise_model.json and noise_model.txt (default: print the text)");
+                    "folder for noise_model.json and noise_model.txt, or with --bias "
+                    "fidelity_bias.json and .txt (default: print the text)");
     cmd->add_option("--engine", o->engine,
                     "which engine made the runs, in words (default: the revisions the results "
                     "record)");
@@ -150,8 +151,25 @@ void register_noise_command(CLI::App& app) {
             const auto against = label_path(o->bias[1], "--bias");
             std::vector<std::string> names;
             for (const auto& c : exp::case_set({o->set})) names.push_back(c.name);
-            std::cout << report::noise::render_bias_text(
-                report::noise::paired_bias(base, against, names), base.label, against.label);
+            const auto bias = report::noise::paired_bias(base, against, names);
+            const std::string text =
+                report::noise::render_bias_text(bias, base.label, against.label);
+            std::cout << text;
+            if (o->out.empty()) return;
+            // The command, each folder named by its label (no machine's path).
+            auto shown = [](const report::noise::ReplicaSource& r) {
+                return r.label + "=" + (r.path.rfind('/', 0) == 0 ? "DIR_" + r.label : r.path);
+            };
+            const std::string made = "bafflebench noise --set " + o->set + " --bias " +
+                                     shown(base) + " " + shown(against);
+            const auto dir = std::filesystem::path(o->out);
+            std::filesystem::create_directories(dir);
+            json::write_file((dir / "fidelity_bias.json").string(),
+                             report::noise::bias_to_json(bias, base.label, against.label, made));
+            io::write_file_atomically((dir / "fidelity_bias.txt").string(),
+                                      text + "made with: " + made + "\n", "the fidelity bias");
+            std::cout << "wrote " << (dir / "fidelity_bias.json").string() << ", "
+                      << (dir / "fidelity_bias.txt").string() << "\n";
             return;
         }
         if (!o->verdicts.empty()) {

@@ -31,7 +31,8 @@ struct Inputs {
     WhyDiffer why;                      // from the judged rows and the trade study (after judging)
     std::optional<noise::Model> noise;  // the second verdict's noise model, when there is one
     std::optional<json::Value> budget;  // the error budget (budget.json), when there is one
-    std::string budget_source;          // its path as the report shows it
+    std::optional<std::vector<noise::MetricBias>> bias;  // quick against fast, when measured
+    std::string budget_source;                           // its path as the report shows it
 };
 
 struct Plot {

@@ -83,8 +83,9 @@ std::string noise_intro(const Inputs& in) {
            "|ours/published − 1| / σ_d ≤ 2, `differs` beyond. Per quantity, the mean offset with "
            "its 95 % Student-t interval over the cells; the words: differs (interval excludes "
            "0), reproduces (holds 0 and lies within the paper's resolution), cannot decide. "
-           "Quick's bias against the paper's own set-up is not measured yet, so the words are "
-           "about our profile, not about the physics at paper fidelity.";
+           "Quick's bias against fast (the bias column, where measured) is not the bias against "
+           "the paper's own set-up (fast is still one period), so the words are about our "
+           "profile, not about the physics at paper fidelity.";
 }
 
 std::string noise_cells(const Row& r) {
@@ -162,11 +163,11 @@ void html_parity(const PlotSet& plots, const std::filesystem::path& plots_dir,
 
 // Per table and quantity, the first screen's answer: cells within the paper's resolution,
 // cells consistent with our noise at 2σ, the mean offset with its 95 % interval, the fidelity's
-// bias and the offset expected at paper fidelity (not measured yet), and the verdict in words.
-void html_stats_table(const Outcome& res, std::ostringstream& h) {
+// bias against fast and the offset expected at fast (where measured), and the verdict in words.
+void html_stats_table(const Inputs& in, const Outcome& res, std::ostringstream& h) {
     h << "<table id=\"table-summary\"><tr><th>table</th><th>quantity</th><th>within "
          "resolution</th><th>within 2σ</th><th>mean offset, % [95 % CI]</th><th>bias; at "
-         "paper*</th><th>verdict</th></tr>\n";
+         "fast*</th><th>verdict</th></tr>\n";
     for (size_t i = 0; i < res.stats.size(); ++i) {
         const ErrorStats& s = res.stats[i];
         size_t span = 1;
@@ -193,12 +194,17 @@ void html_stats_table(const Outcome& res, std::ostringstream& h) {
           << (s.noise_judged
                   ? std::to_string(s.consistent) + " of " + std::to_string(s.noise_judged)
                   : std::string("—"))
-          << "</td><td class=\"num\">" << ci << "</td><td>—; —</td><td>" << esc(verdict)
+          << "</td><td class=\"num\">" << ci << "</td><td class=\"num\">"
+          << esc(noise::bias_cell(s, in.bias ? &*in.bias : nullptr)) << "</td><td>" << esc(verdict)
           << "</td></tr>\n";
     }
-    h << "</table>\n<p class=\"small\">* quick's bias against the paper's own set-up, and "
-         "the offset expected there: not measured yet, so the verdict is about the quick "
-         "profile. Medians, IQRs and bands: Summary, below.</p>\n";
+    h << "</table>\n<p class=\"small\">* "
+      << (in.bias ? "quick's bias against fast (quick / fast − 1, %, paired over the bias set, "
+                    "experiments/noise/fidelity_bias.txt) and the mean offset expected at fast; "
+                    "fast is still one period, so the verdict is about the quick profile. "
+                  : "quick's bias against fast and the offset expected there: not measured, so "
+                    "the verdict is about the quick profile. ")
+      << "Medians, IQRs and bands: Summary, below.</p>\n";
 }
 
 // What a reader sees without scrolling: the parity plot, the per-table errors, the conditions.
@@ -209,7 +215,7 @@ void html_first_screen(const Inputs& in, const Outcome& res, const PlotSet& plot
     h << "<div id=\"glance\">\n<p id=\"overall\"><b>"
       << esc(counts_line("Overall (our simulations against the paper)", res.overall))
       << "</b></p>\n<p class=\"small\">" << esc(kFirstScreenIntro) << "</p>\n";
-    html_stats_table(res, h);
+    html_stats_table(in, res, h);
     h << "<ul id=\"conditions\">";
     for (const auto& l : in.conditions.lines())
         h << "<li" << (l.disagree ? " class=\"disagree\"" : "") << "><b>" << esc(l.label)
@@ -395,7 +401,7 @@ std::string render_markdown(const Options& opt, const Inputs& in, const Outcome&
         md << "![" << plots.parity.title << "](plots/" << plots.parity.file << ")\n\n";
     md << "### Against our own noise, per quantity\n\n"
        << noise_intro(in) << "\n\n"
-       << noise::verdict_table_markdown(res.stats) << "\n";
+       << noise::verdict_table_markdown(res.stats, in.bias ? &*in.bias : nullptr) << "\n";
     md << "Statuses (the resolution verdict: within the paper's resolution between "
           "neighbouring cells, or not):\n\n";
     for (const auto& [s, what] : status_legend()) md << "- `" << s << "`: " << what << "\n";

@@ -50,6 +50,11 @@ std::vector<ErrorStats> summary_stats(const std::vector<Row>& rows) {
         if (it == out.end()) {
             ErrorStats s;
             s.group = r.group, s.quantity = q, s.unit = r.unit, s.band = r.tolerance;
+            s.metric = r.metric;
+            s.variant =
+                r.case_name.size() > 5 && r.case_name.substr(r.case_name.size() - 5) == "-free"
+                    ? "free"
+                    : "baffle";
             if (r.tolerance.find("% rel") != std::string::npos && r.tolerance_value)
                 s.tolerance_rel = r.tolerance_value;
             out.push_back(s);

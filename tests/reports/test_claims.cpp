@@ -446,12 +446,16 @@ TEST(ClaimMetrics, ProjectClaimsReadTheirSummaryValues) {
     // whose baffles dissipate nothing fails it.
     Cases lossless = c;
     lossless["mono-d10-a35-baffle"].summary["E_d_pb_final_frac"] = 0.001;
+    bool seen = false;
     for (const auto& r :
          bb::report::claim_rows(bb::report::read_csv_records(std::string(BB_SOURCE_DIR) +
                                                              "/reference_tables/claims.csv"),
-                                lossless, {}, nullptr))
-        if (r.key == "fig2_baffle_Ed_pb_final energy_Ed_pb_final_frac")
-            EXPECT_EQ(r.status, st::kFail);
+                                lossless, {}, nullptr)) {
+        if (r.key != "fig2_baffle_Ed_pb_final energy_Ed_pb_final_frac") continue;
+        seen = true;
+        EXPECT_EQ(r.status, st::kFail);
+    }
+    EXPECT_TRUE(seen) << "no fig2_baffle_Ed_pb_final row";
     // The run-up start time has no measured scatter (the noise model lacks t_runup_start): its
     // band cannot be built, so it is not judged, and says why.
     const Row& start = rows.at("fig9_runup_start_time runup_start_time");

@@ -418,3 +418,33 @@ TEST(NoiseBias, PairedRelativeDifferenceWithItsInterval) {
 }
 
 }  // namespace
+
+// The first screen's bias cell: quick / fast − 1 with its interval, and the offset expected at
+// fast, (1 + o) / (1 + b) − 1; the committed file's form round-trips.
+TEST(NoiseBias, TheFirstScreensCellAndTheFileRoundTrip) {
+    bb::report::noise::MetricBias b;
+    b.variant = "free";
+    b.metric = "u_f_max";
+    b.cases = {"mono-d10-a35-free", "mono-d16-a25-free"};
+    b.differences = {0.01, 0.03};
+    bb::report::noise::MeanInterval mi;
+    mi.n = 2, mi.mean = 0.02, mi.low = 0.0, mi.high = 0.04, mi.sd = 0.0141;
+    b.mean = mi;
+    const std::vector<bb::report::noise::MetricBias> bias = {b};
+    bb::report::ErrorStats s;
+    s.metric = "u_f_max";
+    s.variant = "free";
+    s.mean = 0.05;
+    // 1.05 / 1.02 − 1 = 2.94 %.
+    EXPECT_EQ(bb::report::noise::bias_cell(s, &bias), "+2.0 [+0.0, +4.0]; +2.9");
+    s.variant = "baffle";  // the baffle run's u_f has no bias here
+    EXPECT_EQ(bb::report::noise::bias_cell(s, &bias), "—");
+    EXPECT_EQ(bb::report::noise::bias_cell(s, nullptr), "—");
+    const auto back = bb::report::noise::bias_from_json(bb::json::parse(
+        bb::json::dump(bb::report::noise::bias_to_json(bias, "quick", "fast", "cmd"), -1)));
+    ASSERT_EQ(back.size(), 1u);
+    EXPECT_EQ(back[0].cases, b.cases);
+    EXPECT_EQ(back[0].differences, b.differences);
+    ASSERT_TRUE(back[0].mean);
+    EXPECT_EQ(back[0].mean->high, 0.04);
+}
