@@ -219,7 +219,8 @@ std::map<std::string, std::string> reference_pending(const std::string& dir) {
     for (const auto& [k, why] : dependency_reasons()) known += (known.empty() ? "" : ", ") + k;
     for (const auto& [k, why] : v.at("stale").object()) {
         const auto& deps = dependency_reasons();
-        if (std::none_of(deps.begin(), deps.end(), [&](const auto& d) { return d.first == k; }))
+        const std::string& key = k;  // a structured binding is not captured by older clangs
+        if (std::none_of(deps.begin(), deps.end(), [&](const auto& d) { return d.first == key; }))
             throw UserError(p.string() + ": \"" + k + "\" is not a dependency of a reference (" +
                             known + ")");
         if (!why.is_string() || why.string().empty())
