@@ -444,11 +444,19 @@ std::string default_bias_path() {
     return (fs::path(BB_SOURCE_DIR) / "experiments" / "noise" / "fidelity_bias.json").string();
 }
 
-std::string bias_cell(const ErrorStats& s, const std::vector<MetricBias>* bias) {
+std::string bias_cell(const ErrorStats& s, const std::vector<MetricBias>* bias, bool interval) {
     if (!bias) return "—";
     for (const auto& b : *bias) {
         if (b.metric != s.metric || b.variant != s.variant || !b.mean) continue;
         char t[96];
+        if (!interval) {
+            if (s.mean)
+                std::snprintf(t, sizeof t, "%+.1f; %+.1f", 100 * b.mean->mean,
+                              100 * ((1 + *s.mean) / (1 + b.mean->mean) - 1));
+            else
+                std::snprintf(t, sizeof t, "%+.1f; —", 100 * b.mean->mean);
+            return t;
+        }
         if (s.mean)
             std::snprintf(t, sizeof t, "%+.1f [%+.1f, %+.1f]; %+.1f", 100 * b.mean->mean,
                           100 * b.mean->low, 100 * b.mean->high,

@@ -112,7 +112,9 @@ std::vector<MetricBias> bias_from_json(const json::Value& v);
 std::string default_bias_path();
 // The first screen's cell for a quantity: quick's bias against fast, b [low, high], and the mean
 // offset it would have at fast, (1 + o) / (1 + b) - 1; "—" without a bias for the metric.
-std::string bias_cell(const ErrorStats& s, const std::vector<MetricBias>* bias);
+// Without `interval`, "b; o" only (the first screen, which must fit a 1400 px window).
+std::string bias_cell(const ErrorStats& s, const std::vector<MetricBias>* bias,
+                      bool interval = true);
 
 // The equivalence check of a bit-moving engine change (experiments/noise/README.md): per cell
 // z = d / (√2 σ) of `now` against `ref` (the same case and seed, another engine), the count

@@ -195,11 +195,12 @@ void html_stats_table(const Inputs& in, const Outcome& res, std::ostringstream& 
                   ? std::to_string(s.consistent) + " of " + std::to_string(s.noise_judged)
                   : std::string("—"))
           << "</td><td class=\"num\">" << ci << "</td><td class=\"num\">"
-          << esc(noise::bias_cell(s, in.bias ? &*in.bias : nullptr)) << "</td><td>" << esc(verdict)
-          << "</td></tr>\n";
+          << esc(noise::bias_cell(s, in.bias ? &*in.bias : nullptr, false)) << "</td><td>"
+          << esc(verdict) << "</td></tr>\n";
     }
     h << "</table>\n<p class=\"small\">* "
-      << (in.bias ? "quick's bias against fast (quick / fast − 1, %, paired over the bias set, "
+      << (in.bias ? "quick's bias against fast (quick / fast − 1, %, paired over the bias set; "
+                    "intervals in the report.md verdict table and "
                     "experiments/noise/fidelity_bias.txt) and the mean offset expected at fast; "
                     "fast is still one period, so the verdict is about the quick profile. "
                   : "quick's bias against fast and the offset expected there: not measured, so "

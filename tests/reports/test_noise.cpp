@@ -437,6 +437,7 @@ TEST(NoiseBias, TheFirstScreensCellAndTheFileRoundTrip) {
     s.mean = 0.05;
     // 1.05 / 1.02 − 1 = 2.94 %.
     EXPECT_EQ(bb::report::noise::bias_cell(s, &bias), "+2.0 [+0.0, +4.0]; +2.9");
+    EXPECT_EQ(bb::report::noise::bias_cell(s, &bias, false), "+2.0; +2.9");
     s.variant = "baffle";  // the baffle run's u_f has no bias here
     EXPECT_EQ(bb::report::noise::bias_cell(s, &bias), "—");
     EXPECT_EQ(bb::report::noise::bias_cell(s, nullptr), "—");
