@@ -275,6 +275,27 @@ Model build(const std::vector<ReplicaSource>& sources, const std::vector<std::st
     return m;
 }
 
+namespace {
+// The paired relative differences num / den - 1 of one metric of one variant over the cases
+// both sources hold (a pair needs both values and a nonzero denominator).
+MetricBias paired(const SourceValues& num, const SourceValues& den,
+                  const std::vector<std::string>& cases, const std::string& variant,
+                  const std::string& metric) {
+    MetricBias mb;
+    mb.variant = variant, mb.metric = metric;
+    for (const auto& name : cases) {
+        if (variant_of(name) != variant) continue;
+        const auto ni = num.by_case.find(name), di = den.by_case.find(name);
+        if (ni == num.by_case.end() || di == den.by_case.end()) continue;
+        const auto nv = ni->second.find(metric), dv = di->second.find(metric);
+        if (nv == ni->second.end() || dv == di->second.end() || dv->second == 0) continue;
+        mb.cases.push_back(name);
+        mb.differences.push_back(nv->second / dv->second - 1);
+    }
+    return mb;
+}
+}  // namespace
+
 std::vector<MetricBias> paired_bias(const ReplicaSource& base, const ReplicaSource& against,
                                     const std::vector<std::string>& cases) {
     const std::vector<std::string> metrics = metrics_of({base, against});
@@ -283,17 +304,7 @@ std::vector<MetricBias> paired_bias(const ReplicaSource& base, const ReplicaSour
     std::vector<MetricBias> out;
     for (const std::string variant : {"free", "baffle"})
         for (const auto& metric : metrics) {
-            MetricBias mb;
-            mb.variant = variant, mb.metric = metric;
-            for (const auto& name : cases) {
-                if (variant_of(name) != variant) continue;
-                const auto bi = b.by_case.find(name), ai = a.by_case.find(name);
-                if (bi == b.by_case.end() || ai == a.by_case.end()) continue;
-                const auto bv = bi->second.find(metric), av = ai->second.find(metric);
-                if (bv == bi->second.end() || av == ai->second.end() || av->second == 0) continue;
-                mb.cases.push_back(name);
-                mb.differences.push_back(bv->second / av->second - 1);
-            }
+            MetricBias mb = paired(b, a, cases, variant, metric);
             if (mb.differences.empty()) continue;
             mb.mean = t_interval(mb.differences);
             out.push_back(mb);
@@ -311,19 +322,14 @@ Equivalence equivalence(const ReplicaSource& ref, const ReplicaSource& now,
     for (const std::string variant : {"free", "baffle"})
         for (const auto& metric : metrics) {
             const MetricNoise* mn = model.find(variant, metric);
-            MetricBias mb;
-            mb.variant = variant, mb.metric = metric;
-            for (const auto& name : cases) {
-                if (variant_of(name) != variant) continue;
-                const auto ri = r.by_case.find(name), ni = n.by_case.find(name);
-                if (ri == r.by_case.end() || ni == n.by_case.end()) continue;
-                const auto rv = ri->second.find(metric), nv = ni->second.find(metric);
-                if (rv == ri->second.end() || nv == ni->second.end() || rv->second == 0) continue;
-                const double d = nv->second / rv->second - 1;
-                if (!mn) {
-                    ++e.unmodelled;
-                    continue;
-                }
+            const MetricBias mb = paired(n, r, cases, variant, metric);
+            if (!mn) {
+                e.unmodelled += static_cast<int>(mb.differences.size());
+                continue;
+            }
+            for (size_t k = 0; k < mb.cases.size(); ++k) {
+                const std::string& name = mb.cases[k];
+                const double d = mb.differences[k];
                 const exp::Case& c = exp::find_case(name);
                 const double sigma = mn->sigma_for(c.mean_diameter(), c.slope_deg);
                 const double z = sigma > 0 ? d / (std::sqrt(2.0) * sigma) : (d == 0 ? 0 : INFINITY);
@@ -336,8 +342,6 @@ Equivalence equivalence(const ReplicaSource& ref, const ReplicaSource& now,
                                   metric.c_str(), 100 * d, z);
                     e.outside.push_back(b);
                 }
-                mb.cases.push_back(name);
-                mb.differences.push_back(d);
             }
             if (mb.differences.size() >= 2) diffs.push_back(mb);
         }

@@ -89,6 +89,17 @@ report::noise::Model noise_model_at(const std::string& path) {
         throw UserError("no noise model '" + p + "' (bafflebench noise --out writes one)");
     return report::noise::from_json(json::parse_file(p), p);
 }
+
+// Writes <dir>/<stem>.json and <dir>/<stem>.txt, prints the text and where it went.
+void write_outputs(const std::string& out, const std::string& stem, const json::Value& v,
+                   const std::string& text, const std::string& what) {
+    const auto dir = std::filesystem::path(out);
+    std::filesystem::create_directories(dir);
+    const auto js = dir / (stem + ".json"), txt = dir / (stem + ".txt");
+    json::write_file(js.string(), v);
+    io::write_file_atomically(txt.string(), text, what);
+    std::cout << text << "wrote " << js.string() << ", " << txt.string() << "\n";
+}
 }  // namespace
 
 // `bafflebench noise`: the noise model from seed replicas, or the noise verdicts of a diff.json.
@@ -154,22 +165,19 @@ void register_noise_command(CLI::App& app) {
             const auto bias = report::noise::paired_bias(base, against, names);
             const std::string text =
                 report::noise::render_bias_text(bias, base.label, against.label);
-            std::cout << text;
-            if (o->out.empty()) return;
+            if (o->out.empty()) {
+                std::cout << text;
+                return;
+            }
             // The command, each folder named by its label (no machine's path).
             auto shown = [](const report::noise::ReplicaSource& r) {
                 return r.label + "=" + (r.path.rfind('/', 0) == 0 ? "DIR_" + r.label : r.path);
             };
             const std::string made = "bafflebench noise --set " + o->set + " --bias " +
                                      shown(base) + " " + shown(against);
-            const auto dir = std::filesystem::path(o->out);
-            std::filesystem::create_directories(dir);
-            json::write_file((dir / "fidelity_bias.json").string(),
-                             report::noise::bias_to_json(bias, base.label, against.label, made));
-            io::write_file_atomically((dir / "fidelity_bias.txt").string(),
-                                      text + "made with: " + made + "\n", "the fidelity bias");
-            std::cout << "wrote " << (dir / "fidelity_bias.json").string() << ", "
-                      << (dir / "fidelity_bias.txt").string() << "\n";
+            write_outputs(o->out, "fidelity_bias",
+                          report::noise::bias_to_json(bias, base.label, against.label, made),
+                          text + "made with: " + made + "\n", "the fidelity bias");
             return;
         }
         if (!o->verdicts.empty()) {
@@ -215,12 +223,8 @@ void register_noise_command(CLI::App& app) {
             std::cout << text;
             return;
         }
-        std::filesystem::create_directories(o->out);
-        const auto dir = std::filesystem::path(o->out);
-        json::write_file((dir / "noise_model.json").string(), report::noise::to_json(model));
-        io::write_file_atomically((dir / "noise_model.txt").string(), text, "the noise model");
-        std::cout << text << "wrote " << (dir / "noise_model.json").string() << ", "
-                  << (dir / "noise_model.txt").string() << "\n";
+        write_outputs(o->out, "noise_model", report::noise::to_json(model), text,
+                      "the noise model");
     });
 }
 
@@ -287,12 +291,7 @@ void register_budget_command(CLI::App& app) {
             std::cout << text;
             return;
         }
-        std::filesystem::create_directories(o->out);
-        const auto dir = std::filesystem::path(o->out);
-        json::write_file((dir / "budget.json").string(), report::budget::to_json(budget));
-        io::write_file_atomically((dir / "budget.txt").string(), text, "the error budget");
-        std::cout << text << "wrote " << (dir / "budget.json").string() << ", "
-                  << (dir / "budget.txt").string() << "\n";
+        write_outputs(o->out, "budget", report::budget::to_json(budget), text, "the error budget");
     });
 }
 
