@@ -23,6 +23,13 @@ double percentile(std::vector<double>& v, double q) {
 }
 }  // namespace
 
+Probes::M1Window::M1Window(const std::string& prefix, flume::Slab s, int min)
+    : slab(s), min_count(min), keys{prefix + "n_particles", prefix + "mass",   prefix + "h_f",
+                                    prefix + "u_f",         prefix + "u_mass", prefix + "phi_f"} {}
+
+Probes::RunupWindow::RunupWindow(const std::string& prefix, double s, bool f)
+    : slab(s), flowing(f), keys{prefix + "R1", prefix + "R2"} {}
+
 Probes::Probes(const Case& c, const Fidelity& f, const FlumeScene& scene)
     : c_(c),
       scene_(scene),
@@ -48,10 +55,10 @@ Probes::Probes(const Case& c, const Fidelity& f, const FlumeScene& scene)
         }
     // The default windows, then those of the recorded alternatives (choices.hpp): M1 past R1;
     // for a mixture, M1 and the run-up slab of the number-weighted mean and the coarse diameter.
-    m1_windows_.push_back({"m1/", m1_, m1_min_});
-    m1_windows_.push_back({"alt/m1_side=downstream/m1/", slit_, m1_min_});
-    runup_windows_.push_back({"runup/", runup_slab_, false});
-    runup_windows_.push_back({"alt/runup_layer=flowing/runup/", runup_slab_, true});
+    m1_windows_.emplace_back("m1/", m1_, m1_min_);
+    m1_windows_.emplace_back("alt/m1_side=downstream/m1/", slit_, m1_min_);
+    runup_windows_.emplace_back("runup/", runup_slab_, false);
+    runup_windows_.emplace_back("alt/runup_layer=flowing/runup/", runup_slab_, true);
     if (c.family == "bi")
         for (const char* d : {"number", "coarse"}) {
             Choices ch = f.choices;
@@ -59,10 +66,12 @@ Probes::Probes(const Case& c, const Fidelity& f, const FlumeScene& scene)
             const Case alt = ch.metric_case(c);
             const double da = alt.mean_diameter();
             const std::string pre = std::string("alt/delta=") + d + "/";
-            m1_windows_.push_back(
-                {pre + "m1/", flume::m1_slab(da), ch.m1_min_count(alt, f.periods)});
-            runup_windows_.push_back({pre + "runup/", runup_slab_ * da / delta_, false});
+            m1_windows_.emplace_back(pre + "m1/", flume::m1_slab(da),
+                                     ch.m1_min_count(alt, f.periods));
+            runup_windows_.emplace_back(pre + "runup/", runup_slab_ * da / delta_, false);
         }
+    // flow() sums every window in one pass over the spheres, into a fixed array.
+    if (m1_windows_.size() > kMaxM1Windows) throw std::logic_error("probes: too many M1 windows");
 }
 
 void Probes::sample() {
@@ -81,7 +90,7 @@ void Probes::flow() {
     struct Sums {
         double cnt = 0, sz = 0, su = 0, speed = 0, sm = 0, smu = 0;
     };
-    std::array<Sums, 4> acc{};  // one per M1 window (at most 4)
+    std::array<Sums, kMaxM1Windows> acc{};  // one per M1 window
     const size_t nw = m1_windows_.size();
     double mom_in = 0, en_in = 0, mom_out = 0, en_out = 0;
     for (size_t i = 0; i < P.size(); ++i) {
@@ -113,14 +122,14 @@ void Probes::flow() {
         const Sums& a = acc[k];
         const bool ok = a.cnt >= w.min_count;
         const double hf = ok ? 2 * a.sz / a.cnt : kNaN;
-        s_[w.prefix + "n_particles"].push_back(a.cnt);
-        s_[w.prefix + "mass"].push_back(a.sm * scene_.width_scale);
-        s_[w.prefix + "h_f"].push_back(hf);
-        s_[w.prefix + "u_f"].push_back(ok ? a.su / a.cnt : kNaN);
-        s_[w.prefix + "u_mass"].push_back(ok ? a.smu / a.sm : kNaN);
-        s_[w.prefix + "phi_f"].push_back(ok ? a.sm / (flume::kDensity * hf * W * w.slab.length())
-                                            : kNaN);
-        if (k == 0) s_["alt/velocity=speed/m1/u_f"].push_back(ok ? a.speed / a.cnt : kNaN);
+        s_[w.keys[0]].push_back(a.cnt);
+        s_[w.keys[1]].push_back(a.sm * scene_.width_scale);
+        s_[w.keys[2]].push_back(hf);
+        s_[w.keys[3]].push_back(ok ? a.su / a.cnt : kNaN);
+        s_[w.keys[4]].push_back(ok ? a.smu / a.sm : kNaN);
+        s_[w.keys[5]].push_back(ok ? a.sm / (flume::kDensity * hf * W * w.slab.length()) : kNaN);
+        static const std::string speed_key = "alt/velocity=speed/m1/u_f";
+        if (k == 0) s_[speed_key].push_back(ok ? a.speed / a.cnt : kNaN);
     }
     // Fluxes per unit width through the M1 slab and the slab just past R1's slits:
     // momentum Σ m u|u| / Δl, kinetic energy Σ (½ m |v|²) u / Δl.
@@ -191,7 +200,7 @@ void Probes::adopt(const Approach& a) {
             for (const char* k : {"_total", "_static", "_dynamic"}) s_[R + k].assign(n, 0.0);
             for (const auto& sfx : species_suffix_) s_[R + sfx].assign(n, 0.0);
             for (const RunupWindow& w : runup_windows_)
-                s_[w.prefix + "R" + std::to_string(r + 1)].assign(n, 0.0);
+                s_[w.keys[static_cast<size_t>(r)]].assign(n, 0.0);
         }
         mean_.advance_to(a.t_branch);
         fine_.advance_to(a.t_branch);
@@ -277,7 +286,7 @@ void Probes::row(int r) {
     for (size_t k = 0; k < species_suffix_.size(); ++k)
         s_[R + species_suffix_[k]].push_back(by_species[k] * scene_.width_scale);
     for (const RunupWindow& w : runup_windows_)
-        s_[w.prefix + "R" + std::to_string(r + 1)].push_back(runup(r, w));
+        s_[w.keys[static_cast<size_t>(r)]].push_back(runup(r, w));
 }
 
 // The run-up at row r in window w: the choice runup_percentile of the sphere tops z + r in the

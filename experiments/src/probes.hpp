@@ -55,19 +55,24 @@ class Probes {
 
     // An M1 window and where its series go: the default M1 ("m1/"), and the windows of the
     // recorded alternatives (alt/<choice>=<value>/m1/: M1 past R1, M1 of another delta).
+    // Its series names are made once (prefix + n_particles, mass, h_f, u_f, u_mass, phi_f), not
+    // at every sample.
     struct M1Window {
-        std::string prefix;
+        M1Window(const std::string& prefix, flume::Slab s, int min);
         flume::Slab slab;
         int min_count;
+        std::array<std::string, 6> keys;
     };
-    // A run-up alternative: its series prefix, slab length (delta) and whether only the flowing
-    // spheres (faster than static_speed) count.
+    // A run-up alternative: its slab length (delta), whether only the flowing spheres (faster
+    // than static_speed) count, and its series names at R1 and R2 (prefix + R1, R2).
     struct RunupWindow {
-        std::string prefix;
+        RunupWindow(const std::string& prefix, double s, bool f);
         double slab;
         bool flowing;
+        std::array<std::string, 2> keys;
     };
     double runup(int r, const RunupWindow& w);
+    static constexpr size_t kMaxM1Windows = 4;  // the default, M1 past R1, two deltas
 
     const Case& c_;
     const FlumeScene& scene_;
