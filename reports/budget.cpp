@@ -11,6 +11,7 @@
 #include "io/error.hpp"
 #include "registry.hpp"
 #include "results_file.hpp"
+#include "text.hpp"
 
 namespace bb::report::budget {
 namespace fs = std::filesystem;
@@ -94,28 +95,23 @@ Summaries read_replica(const std::string& results_dir, const std::vector<std::st
 
 namespace {
 
+// A registry metric of one case under one alternative (its name or an alias), if finite.
 std::optional<double> find_value(const Summaries& s, const std::string& case_name,
                                  const std::string& label, const std::string& metric) {
     const auto c = s.find(case_name);
     if (c == s.end()) return std::nullopt;
     const auto l = c->second.find(label);
-    if (l == c->second.end()) return std::nullopt;
     const metrics::Metric* m = metrics::find(metric);
-    if (m) {
-        if (const auto v = metrics::stored(*m, l->second)) {
-            if (std::isfinite(*v)) return v;
-            return std::nullopt;
-        }
-        return std::nullopt;
-    }
-    const auto v = l->second.find(metric);
-    if (v == l->second.end() || !std::isfinite(v->second)) return std::nullopt;
-    return v->second;
+    if (l == c->second.end() || !m) return std::nullopt;
+    const auto v = metrics::stored(*m, l->second);
+    if (!v || !std::isfinite(*v)) return std::nullopt;
+    return v;
 }
 
-// The offset's verdict under one shift ē (the rule of experiments/budget/README.md).
+// Whether an effect's interval excludes 0.
 void resolve(Effect& e) { e.resolved = e.mean && (e.mean->low > 0 || e.mean->high < 0); }
 
+// The offset's verdict under one shift ē (the rule of experiments/budget/README.md).
 void judge_effect(Effect& e, const Cell& cell) {
     if (!e.resolved || cell.s_offset <= 0) return;
     const double o = cell.offset, m = e.mean->mean;
@@ -281,12 +277,7 @@ Budget judge(const std::vector<Summaries>& replicas, const std::vector<std::stri
 }
 
 namespace {
-std::string pct(double v, const char* f = "%+.1f %%") {
-    if (!std::isfinite(v)) return "—";
-    char b[48];
-    std::snprintf(b, sizeof b, f, 100 * v);
-    return b;
-}
+using text::percent;
 }  // namespace
 
 std::string render_text(const Budget& b) {
@@ -311,21 +302,22 @@ std::string render_text(const Budget& b) {
             t += "## " + stem + "\n";
         }
         std::snprintf(l, sizeof l, "%-8s %-16s o %8s s_o %6s z %+6.2f  %-17s", c.source.c_str(),
-                      c.quantity.c_str(), pct(c.offset).c_str(), pct(c.s_offset, "%.1f %%").c_str(),
-                      c.z, c.verdict.c_str());
+                      c.quantity.c_str(), percent(c.offset).c_str(),
+                      percent(c.s_offset, "%.1f %%").c_str(), c.z, c.verdict.c_str());
         t += l;
         if (!c.by.empty()) t += " by " + c.by;
-        if (c.left) t += "; left " + pct(*c.left) + " +- " + pct(2 * c.s_offset, "%.1f %%");
+        if (c.left) t += "; left " + percent(*c.left) + " +- " + percent(2 * c.s_offset, "%.1f %%");
         t += "\n         ";
         for (const auto& e : c.effects) {
             // An alternative that does not touch the cell's metric (every paired effect 0).
             if (!e.paired.empty() &&
                 std::all_of(e.paired.begin(), e.paired.end(), [](double x) { return x == 0; }))
                 continue;
-            std::string v =
-                e.mean ? pct(e.mean->mean) : (e.paired.empty() ? "—" : pct(e.paired[0]) + "?");
+            std::string v = e.mean ? percent(e.mean->mean)
+                                   : (e.paired.empty() ? "—" : percent(e.paired[0]) + "?");
             if (e.mean && std::isfinite(e.mean->low))
-                v += " [" + pct(e.mean->low, "%+.1f") + ", " + pct(e.mean->high, "%+.1f") + "]";
+                v += " [" + percent(e.mean->low, "%+.1f") + ", " + percent(e.mean->high, "%+.1f") +
+                     "]";
             t += " " + e.label + " " + v + (e.resolved ? "*" : "") + ";";
         }
         t += "\n";
@@ -336,7 +328,7 @@ std::string render_text(const Budget& b) {
     for (const auto& s : b.stability) {
         std::snprintf(l, sizeof l, "%-8s %-16s %-26s n %zu mean %8s spread %8s  %s\n",
                       s.source.c_str(), s.quantity.c_str(), s.label.c_str(), s.effects.size(),
-                      pct(s.mean).c_str(), pct(s.spread, "%.1f %%").c_str(),
+                      percent(s.mean).c_str(), percent(s.spread, "%.1f %%").c_str(),
                       s.stable ? "stable" : "not stable");
         t += l;
     }
@@ -412,12 +404,12 @@ std::vector<SectionRow> section_rows(const json::Value& b, std::map<std::string,
         const std::string name = c.at("case").string();
         r.stem = name;
         r.cell = c.at("source").string() + " " + c.at("quantity").string();
-        r.offset =
-            pct(c.at("offset").number()) + " ± " + pct(2 * c.at("s_offset").number(), "%.1f %%");
+        r.offset = percent(c.at("offset").number()) + " ± " +
+                   percent(2 * c.at("s_offset").number(), "%.1f %%");
         r.verdict = v;
         if (!c.at("by").string().empty()) r.detail = "by " + c.at("by").string();
         if (c.has("left") && c.at("left").is_number())
-            r.detail += "; left " + pct(c.at("left").number());
+            r.detail += "; left " + percent(c.at("left").number());
         // The largest resolved effect, whatever its sign: what moves this cell most.
         double best = 0;
         std::string best_label;
@@ -428,7 +420,7 @@ std::vector<SectionRow> section_rows(const json::Value& b, std::map<std::string,
             }
         if (!best_label.empty())
             r.detail += (r.detail.empty() ? "" : "; ") + std::string("largest effect ") +
-                        best_label + " " + pct(best);
+                        best_label + " " + percent(best);
         out.push_back(r);
     }
     return out;

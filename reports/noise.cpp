@@ -14,6 +14,7 @@
 #include "catalog.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "text.hpp"
 
 namespace bb::report::noise {
 
@@ -705,10 +706,7 @@ std::vector<Row> rejudge_diff(const std::string& diff_json, const std::string& r
 
 namespace {
 std::string pct(std::optional<double> v, const char* f = "%+.1f") {
-    if (!v || !std::isfinite(*v)) return "-";
-    char b[32];
-    std::snprintf(b, sizeof b, f, 100 * *v);
-    return b;
+    return text::percent(v, f, "-");  // the verdict file's "-" for none
 }
 std::string ci_text(const ErrorStats& s) {
     if (!s.mean) return "-";

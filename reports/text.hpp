@@ -1,5 +1,6 @@
 #pragma once
 // Small text helpers shared by the table and claim comparisons (reports/ only).
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -16,6 +17,15 @@ inline std::string trim(const std::string& s) {
 inline std::string num(double v) {
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.4g", v);
+    return buf;
+}
+
+// 100 v by the printf format `f` (a per-cent figure), `none` when v is absent or not finite.
+inline std::string percent(std::optional<double> v, const char* f = "%+.1f %%",
+                           const char* none = "—") {
+    if (!v || !std::isfinite(*v)) return none;
+    char buf[48];
+    std::snprintf(buf, sizeof buf, f, 100 * *v);
     return buf;
 }
 

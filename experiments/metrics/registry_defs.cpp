@@ -128,14 +128,12 @@ std::vector<Probe> alternative_probes() {
          "only)"},
     };
     for (const auto& [pre, where] : m1_windows)
-        for (const char* q : {"n_particles", "mass", "h_f", "u_f", "u_mass", "phi_f"})
-            out.push_back({pre + "m1/" + q,
-                           std::string(q) == "n_particles" ? "-"
-                           : std::string(q) == "mass"      ? "kg"
-                           : std::string(q) == "h_f"       ? "m"
-                           : std::string(q) == "phi_f"     ? "-"
-                                                           : "m/s",
-                           where, "m1/" + std::string(q) + " in this window", Scope::all});
+        // The M1 group of the default (its units), each in this window.
+        for (const auto& p : flow_probes())
+            for (const char* q : {"n_particles", "mass", "h_f", "u_f", "u_mass", "phi_f"})
+                if (p.name == std::string("m1/") + q)
+                    out.push_back(
+                        {pre + p.name, p.unit, where, p.name + " in this window", Scope::all});
     out.push_back({"alt/velocity=speed/m1/u_f", "m/s", "M1",
                    "mean of the spheres' speeds |v| (choice velocity=speed); NaN as m1/h_f",
                    Scope::all});
