@@ -449,3 +449,49 @@ TEST(NoiseBias, TheFirstScreensCellAndTheFileRoundTrip) {
     ASSERT_TRUE(back[0].mean);
     EXPECT_EQ(back[0].mean->high, 0.04);
 }
+
+// The equivalence check (experiments/noise/README.md) on hand tables: ten free flows, σ of u_f
+// 1 %. Differences of ±1 % (z = ±0.71) and one of +5 % (z = 3.54): 9 of 10 within, against the
+// required 10·0.9545 − 2 √(10·0.9545·0.0455) = 8.23, mean shift +0.6 % with an interval holding
+// 0: equivalent. The same ten all +1 %: every cell within, but the mean shift's
+// interval excludes 0: not equivalent.
+TEST(NoiseEquivalence, CountsCellsAgainstTheBinomialAndCatchesAShift) {
+    const fs::path d = fs::temp_directory_path() / ("bb_noise_equiv_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    std::vector<std::string> names;
+    for (const auto& c : bb::exp::all_cases())
+        if (c.variant == "free" && c.family == "mono" && names.size() < 10) names.push_back(c.name);
+    auto table = [&](const std::string& file, const std::vector<double>& u) {
+        std::ofstream out(d / file);
+        out << "case,state,end_reason,u_f_max\n";
+        for (size_t k = 0; k < names.size(); ++k)
+            out << names[k] << ",current,test," << u[k] << "\n";
+        return (d / file).string();
+    };
+    const std::string ref = table("ref.csv", std::vector<double>(10, 3.0));
+    std::vector<double> mixed;
+    for (int k = 0; k < 9; ++k) mixed.push_back(k % 2 ? 3.0 * 0.99 : 3.0 * 1.01);
+    mixed.push_back(3.0 * 1.05);
+    bb::report::noise::Model m;
+    bb::report::noise::MetricNoise u;
+    u.variant = "free";
+    u.metric = "u_f_max";
+    u.pooled.sigma = 0.01;
+    m.metrics = {u};
+    const auto e =
+        bb::report::noise::equivalence({ref, "ref"}, {table("mixed.csv", mixed), "new"}, names, m);
+    EXPECT_EQ(e.cells, 10);
+    EXPECT_EQ(e.within, 9);
+    EXPECT_NEAR(e.required, 9.545 - 2 * std::sqrt(10 * 0.9545 * 0.0455), 1e-9);
+    EXPECT_TRUE(e.shifted.empty());
+    EXPECT_TRUE(e.pass());
+    ASSERT_EQ(e.outside.size(), 1u);
+    EXPECT_NE(e.outside[0].find("+5.0 % (z +3.54)"), std::string::npos) << e.outside[0];
+    const auto s = bb::report::noise::equivalence(
+        {ref, "ref"}, {table("shifted.csv", std::vector<double>(10, 3.03)), "new"}, names, m);
+    EXPECT_EQ(s.within, 10);
+    ASSERT_EQ(s.shifted.size(), 1u);
+    EXPECT_EQ(s.shifted[0], "free u_f_max");
+    EXPECT_FALSE(s.pass());
+    fs::remove_all(d);
+}
