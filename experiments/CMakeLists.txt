@@ -21,6 +21,17 @@ target_include_directories(bb_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
 target_compile_definitions(bb_experiments PRIVATE BB_SOURCE_DIR="${BB_SOURCE_DIR}")
 target_link_libraries(bb_experiments PUBLIC bb_metrics bb_engine bb_fitting bb_reftables
                       CLI11::CLI11)
+# The revision the binary is built from (build_revision.cmake), made at configure time and again
+# at every build.
+set(BB_REVISION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/build_revision.cpp)
+set(BB_REVISION_CMD ${CMAKE_COMMAND} -DSRC=${BB_SOURCE_DIR} -DOUT=${BB_REVISION_CPP} -P
+                    ${CMAKE_CURRENT_SOURCE_DIR}/build_revision.cmake)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated)
+execute_process(COMMAND ${BB_REVISION_CMD})
+add_custom_target(bb_build_revision COMMAND ${BB_REVISION_CMD} BYPRODUCTS ${BB_REVISION_CPP}
+                  VERBATIM)
+target_sources(bb_experiments PRIVATE ${BB_REVISION_CPP})
+add_dependencies(bb_experiments bb_build_revision)
 
 add_executable(bafflebench main.cpp)
 target_link_libraries(bafflebench PRIVATE bb_experiments bb_engine_cli bb_fitting bb_reports)

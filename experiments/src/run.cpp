@@ -54,6 +54,7 @@ Fidelity fidelity_for(const RunOptions& opt) {
     if (opt.periods > 0) {
         if (opt.periods > 3) throw UserError("--periods must be 1, 2 or 3");
         f.periods = opt.periods;
+        f.periods_forced = true;
     }
     if (opt.skin > 0) f.skin_override = opt.skin;
     if (opt.sample_interval > 0) f.sample_interval = opt.sample_interval;
@@ -67,18 +68,9 @@ std::string result_path(const std::string& out_dir, const std::string& case_name
     return (std::filesystem::path(out_dir) / (case_name + ".h5")).string();
 }
 
-std::string git_revision() {
-    const std::string cmd = "git -C \"" + std::string(BB_SOURCE_DIR) +
-                            "\" describe --always --dirty --abbrev=12 2>/dev/null";
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return "unknown";
-    char buf[128] = {0};
-    std::string out;
-    if (fgets(buf, sizeof buf, p)) out = buf;
-    pclose(p);
-    while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-    return out.empty() ? "unknown" : out;
-}
+const char* build_revision();  // generated: experiments/build_revision.cmake
+
+std::string git_revision() { return build_revision(); }
 
 RunLock::RunLock(const std::string& result) {
     std::filesystem::create_directories(std::filesystem::path(result).parent_path());

@@ -93,6 +93,9 @@ void write_xdmf(const std::string& h5_path, const RunRecord& r);
 // True if `path` is a complete result whose parameter hash matches.
 bool result_is_current(const std::string& path, const Case& c, const Fidelity& f);
 
+// `git describe --always --dirty` of the source this binary was built from ("unknown" outside a
+// git checkout), fixed at build time: a copied binary records its own revision, not the
+// checkout's at run time.
 std::string git_revision();
 std::string machine();  // "host, N cores"
 std::string now_utc();  // ISO 8601
