@@ -100,7 +100,10 @@ void read_trade_study(std::vector<Measurements::Run>& out) {
             m.skin = number_or(r, "skin_diameters", 0);
             m.periods = static_cast<int>(number_or(r, "periods", 0));
             Fidelity f = load_fidelity(r.get("profile", std::string("paper")));
-            if (m.periods >= 1 && m.periods <= 3) f.periods = m.periods;
+            if (m.periods >= 1 && m.periods <= 3) {
+                f.periods = m.periods;
+                f.periods_forced = true;
+            }
             m.particles = static_cast<double>(particle_count(*c, f));
             out.push_back(m);
         }
@@ -152,11 +155,17 @@ void read_reference(const std::string& dir, std::vector<Measurements::Run>& out)
                                      ? t.number_or(i, "approach_particle_steps", 0)
                                      : 0.0);
         r.threads = t.has_column("threads") ? t.number_or(i, "threads", 1) : 1;
+        // Its width: the periods column, or (a reference from before the width rule, which has
+        // none) the profile's fixed width.
+        Fidelity fc = f;
+        if (t.has_column("periods") && t.number_or(i, "periods", 0) >= 1)
+            fc.periods = static_cast<int>(t.number_or(i, "periods", 1));
+        fc.periods_forced = true;
         r.dt = f.time_step();
-        r.particles = static_cast<double>(particle_count(*c->second, f));
+        r.particles = static_cast<double>(particle_count(*c->second, fc));
         r.young = paper::kParticleYoung * f.young_factor();
         r.skin = f.run_skin_diameters();
-        r.periods = f.periods;
+        r.periods = fc.periods;
         out.push_back(r);
     }
 }

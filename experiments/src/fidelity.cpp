@@ -21,6 +21,17 @@ double Fidelity::nominal_time_step() const { return dt / std::sqrt(young_factor(
 
 double Fidelity::time_step() const { return dt_override > 0 ? dt_override : nominal_time_step(); }
 
+int Fidelity::periods_for(const Case& c) const {
+    if (periods_forced || !(min_width_diameters > 0)) return periods;
+    // A relative slack of 1e-9 so that 10 diameters of 10 mm fit one period of 0.1 m.
+    const double need = min_width_diameters * c.max_diameter() * (1 - 1e-9);
+    for (int k = periods; k <= 3; ++k)
+        if (0.1 * k >= need) return k;
+    throw UserError("profile '" + name + "': min_width_diameters " +
+                    json::dump(min_width_diameters, -1) + " asks for more than 3 periods for " +
+                    c.name + " (largest sphere " + json::dump(1e3 * c.max_diameter(), -1) + " mm)");
+}
+
 json::Value Fidelity::to_json() const {
     json::Value j = json::Object{{"name", name},
                                  {"young_scale", young_scale},
@@ -42,6 +53,12 @@ json::Value Fidelity::to_json() const {
                                  {"effective_young_factor", young_factor()}};
     // Written only when set, so that adding the override left older results current.
     if (skin_override > 0) j.object_mut()["skin_override"] = skin_override;
+    // Likewise the width rule (a profile without one keeps its results current) and --periods
+    // where it overrides the rule.
+    if (min_width_diameters > 0) {
+        j.object_mut()["min_width_diameters"] = min_width_diameters;
+        if (periods_forced) j.object_mut()["periods_forced"] = true;
+    }
     return j;
 }
 
@@ -57,8 +74,8 @@ Fidelity load_fidelity(const std::string& name) {
     const json::Value& p = all.at(name);
     json::check_keys(
         p,
-        {"young_scale", "young_floor", "dt", "periods", "sample_interval", "skin_diameters",
-         "max_time", "settle_max_time", "mass_scale", "seed", "measured_error"},
+        {"young_scale", "young_floor", "dt", "periods", "min_width_diameters", "sample_interval",
+         "skin_diameters", "max_time", "settle_max_time", "mass_scale", "seed", "measured_error"},
         "fidelity.json: profile '" + name + "'");
     Fidelity f;
     f.name = name;
@@ -66,6 +83,7 @@ Fidelity load_fidelity(const std::string& name) {
     f.young_floor = p.get("young_floor", 0.0);
     f.dt = p.get("dt", 1e-6);
     f.periods = static_cast<int>(p.get("periods", 3.0));
+    f.min_width_diameters = p.get("min_width_diameters", 0.0);
     f.sample_interval = p.get("sample_interval", 1e-3);
     f.skin_diameters = p.get("skin_diameters", 0.1);
     f.max_time = p.get("max_time", 6.0);
@@ -89,6 +107,12 @@ Fidelity load_fidelity(const std::string& name) {
         if (!(std::isfinite(v) && v > lo && v <= hi))
             throw UserError(where + key + " must be > " + json::dump(lo, -1) + " and at most " +
                             json::dump(hi, -1) + ", got " + json::dump(p.at(key), -1));
+    if (!(std::isfinite(f.min_width_diameters) && f.min_width_diameters >= 0 &&
+          f.min_width_diameters <= 30))
+        throw UserError(where +
+                        "min_width_diameters must be >= 0 and at most 30 (3 periods of "
+                        "10 mm spheres), got " +
+                        json::dump(p.at("min_width_diameters"), -1));
     if (!(std::isfinite(f.young_floor) && f.young_floor >= 0))
         throw UserError(where + "young_floor must be >= 0");
     for (const char* key : {"periods", "seed"})

@@ -12,7 +12,14 @@ struct Fidelity {
     double young_scale = 1;  // multiplies every Young's modulus of Table 1
     double young_floor = 0;  // ... but no softened modulus goes below this (Pa)
     double dt = 1e-6;        // time step at young_scale = 1; scaled by 1/sqrt(young_scale)
-    int periods = 3;         // simulated width in baffle periods (0.1 m each)
+    // Simulated width in baffle periods (0.1 m each): the profile's, or the user's --periods.
+    // With the width rule (min_width_diameters > 0) it is the narrowest width periods_for() may
+    // pick; a case gets more periods when its largest sphere needs them.
+    int periods = 3;
+    // The width rule: a case's width is the smallest whole number of periods (>= periods, at
+    // most 3) that holds at least this many diameters of its largest sphere; 0: no rule.
+    double min_width_diameters = 0;
+    bool periods_forced = false;  // --periods given: the width is `periods`, the rule is off
     double sample_interval = 1e-3;
     double skin_diameters = 0.1;  // Verlet skin in smallest-particle diameters (packing and run)
     double max_time = 6;          // hard stop (s after gate opening)
@@ -35,7 +42,10 @@ struct Fidelity {
     // Δt at this stiffness without the user's Δt override: the settled packing is always prepared
     // with it, so a Δt study changes the run and shares the packing.
     double nominal_time_step() const;
-    double width() const { return 0.1 * periods; }
+    // The width of `c`'s scene, in periods and in metres: the only way the code asks for a width,
+    // so that the packing, the scene, the probes and the estimate agree.
+    int periods_for(const Case& c) const;
+    double width_for(const Case& c) const { return 0.1 * periods_for(c); }
     double run_skin_diameters() const { return skin_override > 0 ? skin_override : skin_diameters; }
     json::Value to_json() const;
 };

@@ -69,7 +69,7 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
     cfg.force_dt = f.force_dt;
     cfg.label = c.name + " (packing)";
     engine::Simulation sim(mt, cfg);
-    const double W = f.width();
+    const double W = f.width_for(c);
     sim.add_plane({0, 0, 0}, {0, 0, 1}, mf, "flume");
     sim.add_plane({0, 0, 0}, {1, 0, 0}, mf, "flume");              // back wall
     sim.add_plane({flume::kGateX, 0, 0}, {-1, 0, 0}, mf, "gate");  // trigger gate
@@ -158,7 +158,7 @@ std::string packing_key(const Case& c, const Fidelity& f) {
     std::snprintf(buf, sizeof buf,
                   "prep=%d mix=%s periods=%d mass_scale=%.6g young=%.6g dt=%.6g skin=%.6g "
                   "settle_max=%.6g seed=%d",
-                  kPrepVersion, mix.c_str(), f.periods, f.mass_scale, f.young_factor(),
+                  kPrepVersion, mix.c_str(), f.periods_for(c), f.mass_scale, f.young_factor(),
                   f.nominal_time_step(), f.skin_diameters, f.settle_max_time, f.seed);
     std::string key = buf;
     if (f.choices.packing != "table1") key += " packing=" + f.choices.packing;
@@ -177,7 +177,7 @@ std::string packing_key(const Case& c, const Fidelity& f) {
 }
 
 std::vector<long> species_counts(const Case& c, const Fidelity& f) {
-    const double mass = flume::kPaperMass * f.width() / flume::kPaperWidth * f.mass_scale;
+    const double mass = flume::kPaperMass * f.width_for(c) / flume::kPaperWidth * f.mass_scale;
     std::vector<long> n;
     for (const auto& s : c.mix) {
         const double r = 0.5 * s.diameter;
@@ -220,8 +220,7 @@ std::string meta_checksum(double height, double settle_time, const std::string& 
 std::string pct(double ratio) { return std::to_string(std::lround(100 * ratio)) + " %"; }
 
 // The deepest reach of a sphere into the block's walls, as a share of its radius, or "".
-std::string wall_problem(const Packing& p, const Fidelity& f, double limit) {
-    const double W = f.width();
+std::string wall_problem(const Packing& p, double W, double limit) {
     for (size_t i = 0; i < p.pos.size(); ++i) {
         const Vec3& x = p.pos[i];
         const double r = p.radius[i];
@@ -262,7 +261,7 @@ std::string packing_problem(const Packing& p, const Case& c, const Fidelity& f) 
             return "it holds " + std::to_string(have[k]) + " spheres of species " +
                    std::to_string(k) + ", the case " + std::to_string(want[k]);
     const double limit = engine::SimulationConfig{}.max_overlap_ratio;
-    if (std::string w = wall_problem(p, f, limit); !w.empty()) return w;
+    if (std::string w = wall_problem(p, f.width_for(c), limit); !w.empty()) return w;
     std::vector<double> xyz;
     xyz.reserve(3 * n);
     for (const Vec3& x : p.pos) xyz.insert(xyz.end(), {x.x, x.y, x.z});

@@ -39,8 +39,8 @@ Probes::Probes(const Case& c, const Fidelity& f, const FlumeScene& scene)
       delta_(c.mean_diameter()),
       // M1 averages need a minimum content (saltating front particles alone can set a spurious
       // u_f maximum), the run-up slab too (robust to single saltating particles): choices.hpp.
-      m1_min_(f.choices.m1_min_count(c, f.periods)),
-      runup_min_(static_cast<int>(std::lround(f.choices.runup_min_per_period)) * f.periods),
+      m1_min_(f.choices.m1_min_count(c, f.periods_for(c))),
+      runup_min_(static_cast<int>(std::lround(f.choices.runup_min_per_period)) * f.periods_for(c)),
       runup_percentile_(f.choices.runup_percentile),
       runup_slab_(f.choices.runup_slab),
       static_speed_(f.choices.static_speed),
@@ -67,7 +67,7 @@ Probes::Probes(const Case& c, const Fidelity& f, const FlumeScene& scene)
             const double da = alt.mean_diameter();
             const std::string pre = std::string("alt/delta=") + d + "/";
             m1_windows_.emplace_back(pre + "m1/", flume::m1_slab(da),
-                                     ch.m1_min_count(alt, f.periods));
+                                     ch.m1_min_count(alt, f.periods_for(c)));
             runup_windows_.emplace_back(pre + "runup/", runup_slab_ * da / delta_, false);
         }
     // flow() sums every window in one pass over the spheres, into a fixed array.

@@ -119,7 +119,7 @@ CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::strin
     CasesTable t;
     std::string& csv = t.csv;
     csv =
-        "case,state,fidelity,git_revision,wall_time_s,particle_steps,threads,"
+        "case,state,fidelity,git_revision,wall_time_s,particle_steps,threads,periods,"
         "approach_particle_steps,simulated_time_s,end_reason";
     for (const auto* m : cols) csv += "," + m->name;
     csv += "\n";
@@ -133,7 +133,7 @@ CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::strin
                          : results::state_name(o.state));
         if (!current) {
             ++t.missing;
-            csv += std::string(8 + cols.size(), ',') + "\n";
+            csv += std::string(9 + cols.size(), ',') + "\n";
             continue;
         }
         ++t.current;
@@ -152,6 +152,7 @@ CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::strin
                                           num(o.file->attr("wall_time"), "%.1f"),
                                           num(o.file->attr("particle_steps"), "%.4g"),
                                           num(o.file->attr("threads"), "%.0f"),
+                                          num(o.file->attr("periodic_width") / 0.1, "%.0f"),
                                           num(o.file->attr("approach_particle_steps"), "%.4g"),
                                           num(o.file->attr("simulated_time"), "%.4f"),
                                           csv_field(s("end_reason"))};

@@ -47,12 +47,12 @@ std::string now_utc() {
 namespace {
 // The scene's choices (choices.hpp, experiments/CHOICES.md) and the definitions fixed by the
 // paper's words that go with them: recorded in every results file.
-std::string choices_json(const Fidelity& f) {
+std::string choices_json(const Case& c, const Fidelity& f) {
     json::Value o = f.choices.to_json();
     o["m1_length_diameters"] = paper::kM1LengthDiameters;
     o["front_mass_share"] = paper::kFrontMassShare;
     o["smoothing_points"] = paper::kSmoothPoints;
-    o["periods"] = f.periods;
+    o["periods"] = f.periods_for(c);
     o["width_scaling"] = "forces and masses x 0.3 m / simulated width";
     return json::dump(o, -1);
 }
@@ -64,7 +64,7 @@ void write_results(const std::string& path, const Case& c, const Fidelity& f, co
     out.fidelity = f.name;
     out.fidelity_json = json::dump(f.to_json(), -1);
     out.parameter_key = parameter_key(c, f);
-    out.choices_json = choices_json(f);
+    out.choices_json = choices_json(c, f);
     out.numbers = r.attrs_num;
     out.strings = r.attrs_str;
     out.strings["git_revision"] = git_revision();

@@ -37,11 +37,12 @@ engine::SimulationConfig scene_config(const Case& c, const Fidelity& f, int thre
 }
 
 // The two rows of baffles (R1, R2) as boxes, R2 staggered or aligned (choice r2_layout).
-std::array<std::vector<int>, 2> add_rows(engine::Simulation& sim, const Fidelity& f, int mb) {
+std::array<std::vector<int>, 2> add_rows(engine::Simulation& sim, const Fidelity& f, int periods,
+                                         int mb) {
     std::array<std::vector<int>, 2> rows;
     for (int row = 0; row < 2; ++row) {
         const double x0 = row == 0 ? flume::kR1X : flume::kR2X;
-        for (double yc : baffle_centres(row + 1, f.periods, f.choices.r2_layout == "aligned"))
+        for (double yc : baffle_centres(row + 1, periods, f.choices.r2_layout == "aligned"))
             rows[row].push_back(sim.add_box(
                 {x0, yc - 0.5 * flume::kBaffleSize, 0},
                 {x0 + flume::kBaffleSize, yc + 0.5 * flume::kBaffleSize, flume::kBaffleHeight}, mb,
@@ -51,7 +52,7 @@ std::array<std::vector<int>, 2> add_rows(engine::Simulation& sim, const Fidelity
 }
 }  // namespace
 
-double width_scale(const Fidelity& f) { return flume::kPaperWidth / f.width(); }
+double width_scale(const Case& c, const Fidelity& f) { return flume::kPaperWidth / f.width_for(c); }
 
 namespace {
 engine::MaterialTable scene_materials(const Fidelity& f, int& mp, int& mf, int& mb) {
@@ -61,9 +62,10 @@ engine::MaterialTable scene_materials(const Fidelity& f, int& mp, int& mf, int& 
 }  // namespace
 
 json::Value scene_parameters(const Fidelity& f) {
+    // Every width the profile can give a case (the width rule picks one per case).
     int mp, mf, mb;
     const engine::MaterialTable mt = scene_materials(f, mp, mf, mb);
-    json::Array materials, pairs, rows;
+    json::Array materials, pairs;
     for (int i = 0; i < mt.size(); ++i) {
         const engine::Material& m = mt.material(i);
         materials.push_back(json::Object{
@@ -74,11 +76,19 @@ json::Value scene_parameters(const Fidelity& f) {
                 pairs.push_back(json::Array{i, j, p.restitution, p.friction, p.rolling_friction});
             }
     }
-    for (int row = 1; row <= 2; ++row) {
-        json::Array y;
-        for (double c : baffle_centres(row, f.periods, f.choices.r2_layout == "aligned"))
-            y.push_back(c);
-        rows.push_back(y);
+    json::Array widths;
+    const int most = f.min_width_diameters > 0 && !f.periods_forced ? 3 : f.periods;
+    for (int k = f.periods; k <= most; ++k) {
+        json::Array rows;
+        for (int row = 1; row <= 2; ++row) {
+            json::Array y;
+            for (double c : baffle_centres(row, k, f.choices.r2_layout == "aligned"))
+                y.push_back(c);
+            rows.push_back(y);
+        }
+        const double w = 0.1 * k;
+        widths.push_back(json::Object{
+            {"width", w}, {"width_scale", flume::kPaperWidth / w}, {"baffle_centres", rows}});
     }
     return json::Object{
         {"scene_version", kSceneVersion},
@@ -86,9 +96,8 @@ json::Value scene_parameters(const Fidelity& f) {
                               flume::kSlit, flume::kPeriod, flume::kBaffleHeight, flume::kEndX,
                               flume::kPaperWidth, flume::kPaperMass, flume::kDensity}},
         {"gravity", paper::kGravity},
-        {"width", f.width()},
-        {"width_scale", width_scale(f)},
-        {"baffle_centres", rows},
+        {"min_width_diameters", f.periods_forced ? 0.0 : f.min_width_diameters},
+        {"widths", widths},
         {"materials", materials},
         {"pairs", pairs},
     };
@@ -98,7 +107,8 @@ FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int 
     int mp, mf, mb;
     engine::MaterialTable mt = scene_materials(f, mp, mf, mb);
     FlumeScene s;
-    s.width = f.width();
+    const int periods = f.periods_for(c);
+    s.width = f.width_for(c);
     const engine::SimulationConfig cfg = scene_config(c, f, threads, s.width);
     s.ledger = cfg.ledger;
     s.sim = std::make_unique<engine::Simulation>(mt, cfg);
@@ -106,7 +116,7 @@ FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int 
     sim.add_box({-0.05, -1, -0.05}, {flume::kEndX, 1, 0}, mf, "flume");  // base, ends at the outlet
     sim.add_plane({0, 0, 0}, {1, 0, 0}, mf, "flume");                    // back wall
     s.baffle_material = mb;
-    if (c.baffles()) s.rows = add_rows(sim, f, mb);
+    if (c.baffles()) s.rows = add_rows(sim, f, periods, mb);
     if (f.choices.gate_speed > 0) {
         // The gate as a box 20 mm thick at the packing's gate face (x = 0.4 m), across every y,
         // taller than the block, lifted vertically.
@@ -120,7 +130,7 @@ FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int 
     for (size_t i = 0; i < pk.pos.size(); ++i)
         sim.add_particle(pk.pos[i], pk.radius[i], mp, pk.species[i]);
     s.dt_over_rayleigh = sim.dt_over_rayleigh();
-    s.width_scale = width_scale(f);
+    s.width_scale = width_scale(c, f);
     s.e0 = sim.potential_energy() + sim.kinetic_energy();
     return s;
 }
@@ -130,7 +140,7 @@ bool branch_scene(FlumeScene& s, const Case& c, const Fidelity& f, const std::st
     engine::Simulation& sim = *s.sim;
     sim.restore_state(state);  // the free twin's walls: the flume's, no rows
     const bool pending = sim.wall_slots_pending();
-    const auto rows = add_rows(sim, f, s.baffle_material);
+    const auto rows = add_rows(sim, f, f.periods_for(c), s.baffle_material);
     // Out of reach, the rows leave the state untouched (Simulation::add_box); within reach
     // their slots would be refreshed now, which the unshared run would not do.
     return rows == s.rows && (pending || !sim.wall_slots_pending());

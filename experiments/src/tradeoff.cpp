@@ -211,16 +211,12 @@ Got read_rung(const Ladders& L, const Rung& r, const Case& c, const std::string&
     Got g;
     const RunOptions o = rung_options(r, c, out_root, cache_dir, 1, L.max_time_for(c.name));
     const Fidelity f = fidelity_for(o);
-    g.settings = json::Object{{"young_modulus", f.particle_young()},
-                              {"max_time", f.max_time},
-                              {"young_floor", f.young_floor},
-                              {"dt", f.time_step()},
-                              {"periods", f.periods},
-                              {"skin_diameters", f.skin_diameters},
-                              {"sample_interval", f.sample_interval},
-                              {"seed", f.seed},
-                              {"early_stop", f.early_stop},
-                              {"profile", r.profile}};
+    g.settings =
+        json::Object{{"young_modulus", f.particle_young()},  {"max_time", f.max_time},
+                     {"young_floor", f.young_floor},         {"dt", f.time_step()},
+                     {"periods", f.periods_for(c)},          {"skin_diameters", f.skin_diameters},
+                     {"sample_interval", f.sample_interval}, {"seed", f.seed},
+                     {"early_stop", f.early_stop},           {"profile", r.profile}};
     const std::string path = result_path(o.out_dir, c.name);
     if (result_is_current(path, c, f)) {
         const results::Opened opened = results::open(path, c.name);

@@ -69,7 +69,7 @@ void list_rungs(const Ladders& L, const TradeRequest& to, const std::vector<cons
             const std::string resume = cur ? "" : resume_note(o.out_dir, *c, f);
             std::printf("  %-12s %-11s E %8.3g Pa  dt %9.3g s  %d period(s)  %-9s %s%s%s\n",
                         r->name.c_str(), r->ladder.c_str(), f.particle_young(), f.time_step(),
-                        f.periods, cur ? "current" : "to run", r->label.c_str(),
+                        f.periods_for(*c), cur ? "current" : "to run", r->label.c_str(),
                         resume.empty() ? "" : " (", resume.empty() ? "" : (resume + ")").c_str());
         }
     }

@@ -287,23 +287,35 @@ TEST(Reference, AnotherSceneProfileOrEnginePhysicsIsStale) {
 }
 
 // The stamp's scene and profile follow what build_scene and the profile are made of: the width
-// scaling (by hand: quick simulates one 0.1 m period of the paper's 0.3 m flume, so 3), the
-// width, the baffle layout and the stiffness; the engine's physics version is the engine's.
+// rule and every width it can pick with its scaling (by hand: quick's narrowest width is one
+// 0.1 m period of the paper's 0.3 m flume, so 3; its widest three periods, so 1), the baffle
+// layout and the stiffness; the engine's physics version is the engine's.
 TEST(Reference, TheStampFollowsTheSceneTheProfileAndThePhysics) {
     const exp::Fidelity q = exp::load_fidelity("quick");
     const json::Value scene = exp::scene_parameters(q);
-    EXPECT_NEAR(scene.at("width_scale").number(), 0.3 / 0.1, 1e-15);
-    EXPECT_NEAR(scene.at("width").number(), 0.1, 1e-15);
+    EXPECT_EQ(scene.at("min_width_diameters").number(), q.min_width_diameters);
+    const json::Array& widths = scene.at("widths").array();
+    ASSERT_EQ(widths.size(), 3u);
+    EXPECT_NEAR(widths.front().at("width_scale").number(), 0.3 / 0.1, 1e-15);
+    EXPECT_NEAR(widths.front().at("width").number(), 0.1, 1e-15);
+    EXPECT_NEAR(widths.back().at("width_scale").number(), 1.0, 1e-15);
     const json::Value base = exp::reference_dependencies(q, ref::reference_dir());
     auto differs = [&](const exp::Fidelity& f, const char* k) {
         return exp::reference_dependencies(f, ref::reference_dir()).at(k).string() !=
                base.at(k).string();
     };
-    exp::Fidelity wide = q;  // three periods: width 0.3 m, width_scale 1
+    exp::Fidelity wide = q;  // three periods forced: width 0.3 m, width_scale 1, no rule
     wide.periods = 3;
-    EXPECT_NEAR(exp::scene_parameters(wide).at("width_scale").number(), 1.0, 1e-15);
+    wide.periods_forced = true;
+    ASSERT_EQ(exp::scene_parameters(wide).at("widths").array().size(), 1u);
+    EXPECT_NEAR(exp::scene_parameters(wide).at("widths").array()[0].at("width_scale").number(), 1.0,
+                1e-15);
     EXPECT_TRUE(differs(wide, "scene"));
     EXPECT_TRUE(differs(wide, "profile"));
+    exp::Fidelity rule = q;  // another width rule
+    rule.min_width_diameters = q.min_width_diameters + 5;
+    EXPECT_TRUE(differs(rule, "scene"));
+    EXPECT_TRUE(differs(rule, "profile"));
     exp::Fidelity aligned = q;  // a choice of the scene, not of the profile
     aligned.choices.r2_layout = "aligned";
     EXPECT_TRUE(differs(aligned, "scene"));

@@ -242,11 +242,15 @@ TEST(Estimates, TheReferenceStudysRunsOfTheSizeDistributionAreTheRate) {
     const csv::Table t = csv::read_file(ref + "/cases.csv");
     std::vector<double> rates;
     double ps = 0;
+    size_t row = 0;
     for (size_t i = 0; i < t.size(); ++i) {
         const std::string& n = t.field(i, "case");
         if (n.rfind("mono-d16-a", 0) != 0 || t.field(i, "state") != "current") continue;
         rates.push_back(t.number(i, "particle_steps") / t.number(i, "wall_time_s"));
-        if (n == "mono-d16-a35-free") ps = t.number(i, "particle_steps");
+        if (n == "mono-d16-a35-free") {
+            ps = t.number(i, "particle_steps");
+            row = i;
+        }
     }
     ASSERT_EQ(rates.size(), 10u) << "the committed reference has all ten 16 mm runs";
     std::sort(rates.begin(), rates.end());
@@ -258,7 +262,13 @@ TEST(Estimates, TheReferenceStudysRunsOfTheSizeDistributionAreTheRate) {
     EXPECT_TRUE(has(r.source, "reference study's 10 run(s) of mono-d16 at quick")) << r.source;
     std::string source;
     const double T = m.run_time(c, quick, source);
-    EXPECT_NEAR(T, ps * quick.time_step() / double(particle_count(c, quick)), 1e-9 * T);
+    // T = particle-steps x dt / spheres of the run's own width: the periods column of cases.csv,
+    // or (a reference from before the width rule, without one) quick's one period, not the two
+    // the rule gives 16 mm spheres now.
+    Fidelity ran = quick;
+    ran.periods = t.has_column("periods") ? static_cast<int>(t.number(row, "periods")) : 1;
+    ran.periods_forced = true;
+    EXPECT_NEAR(T, ps * quick.time_step() / double(particle_count(c, ran)), 1e-9 * T);
     EXPECT_TRUE(has(source, "reference study's run of it")) << source;
     // Another profile is not measured there: the trade study answers.
     EXPECT_TRUE(has(m.rate(c, load_fidelity("paper"), 1).source, "trade")) << "paper";

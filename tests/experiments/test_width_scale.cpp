@@ -50,6 +50,7 @@ Sampled one_step(int periods) {
     const Case& c = find_case("mono-d10-a35-baffle");
     Fidelity f = load_fidelity("smoke");
     f.periods = periods;
+    f.periods_forced = true;
     const Packing p = tiled(periods);
     FlumeScene s = build_scene(c, f, p, 1);
     Probes probes(c, f, s);
