@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "catalog.hpp"
@@ -761,6 +762,65 @@ std::string verdict_table_markdown(const std::vector<ErrorStats>& stats,
                                                   : c.substr(0, semi) + " | " + c.substr(semi + 2);
              }() +
              " | " + words(s) + " |\n";
+    }
+    return t;
+}
+
+namespace {
+// A table's quantity as the README names it.
+std::string answer_label(const std::string& q) {
+    static const std::map<std::string, std::string> names = {
+        {"u_f_max", "u_f"},     {"h_f_max", "h_f"},           {"N_Fr", "N_Fr"},
+        {"h_f_fro", "h_f,fro"}, {"N_Fr_prime", "N'_Fr"},      {"F_peak R1", "F R1"},
+        {"F_peak R2", "F R2"},  {"h_r_peak R1", "run-up R1"}, {"h_r_peak R2", "run-up R2"}};
+    const auto it = names.find(q);
+    return it == names.end() ? q : it->second;
+}
+
+// The paper rung's offset of the calibration case for this table and quantity, or "—".
+std::string paper_rung_cell(const ErrorStats& s, const json::Value& why) {
+    if (!why.is_object() || !why.has("rows")) return "—";
+    for (const auto& r : why.at("rows").array())
+        if (r.get("metric", std::string()) == s.metric &&
+            r.get("published_source", std::string()) == s.group && r.has("at_paper_fidelity") &&
+            r.at("at_paper_fidelity").is_number())
+            return pct(r.at("at_paper_fidelity").number()) + " %";
+    return "—";
+}
+}  // namespace
+
+std::string answer_markdown(const std::vector<ErrorStats>& stats, const json::Value& why,
+                            const std::string& profile) {
+    const std::string rung_case = why.is_object() ? why.get("case", std::string()) : "";
+    struct Family {
+        const char* title;
+        bool (*in)(const ErrorStats&);
+    };
+    const Family families[] = {
+        {"Free flow (Tables 3–5)",
+         [](const ErrorStats& s) {
+             return s.group == "Table 3" || s.group == "Table 4" || s.group == "Table 5";
+         }},
+        {"Row forces (Tables 6, 8)",
+         [](const ErrorStats& s) { return s.quantity.rfind("F_peak", 0) == 0; }},
+        {"Run-ups (Tables 7, 8)",
+         [](const ErrorStats& s) { return s.quantity.rfind("h_r_peak", 0) == 0; }},
+    };
+    std::string t;
+    for (const Family& f : families) {
+        t += "**" + std::string(f.title) + "**\n\n| table | quantity | offset at " + profile +
+             " [95 % CI] | cells consistent at 2σ | paper rung" +
+             (rung_case.empty() ? std::string() : ", " + rung_case) +
+             " | verdict |\n|---|---|---|---|---|---|\n";
+        for (const ErrorStats& s : stats) {
+            if (!f.in(s)) continue;
+            const std::string cons = s.noise_judged ? std::to_string(s.consistent) + " of " +
+                                                          std::to_string(s.noise_judged)
+                                                    : "—";
+            t += "| " + s.group + " | " + answer_label(s.quantity) + " | " + ci_text(s) + " | " +
+                 cons + " | " + paper_rung_cell(s, why) + " | " + words(s) + " |\n";
+        }
+        t += "\n";
     }
     return t;
 }

@@ -170,4 +170,12 @@ std::string verdict_table_text(const std::vector<ErrorStats>& stats);
 std::string verdict_table_markdown(const std::vector<ErrorStats>& stats,
                                    const std::vector<MetricBias>* bias = nullptr);
 
+// The README's answer (README.md, "What you should get"): one Markdown table per quantity family
+// (free flow: Tables 3-5; row forces: Tables 6 and 8; run-ups: Tables 7 and 8), each row a table
+// and quantity of `stats` with its mean offset at the reference's profile and 95 % interval, its
+// cells consistent at 2σ, the offset of the paper rung of the calibration case where diff.json's
+// "why we differ" has one (`why`: its "why_we_differ" object, or null), and the verdict.
+std::string answer_markdown(const std::vector<ErrorStats>& stats, const json::Value& why,
+                            const std::string& profile);
+
 }  // namespace bb::report::noise

@@ -106,7 +106,7 @@ void write_outputs(const std::string& out, const std::string& stem, const json::
 void register_noise_command(CLI::App& app) {
     struct Opts {
         std::vector<std::string> replicas;
-        std::string set = "noise", profile = "quick", out, verdicts, model, engine;
+        std::string set = "noise", profile = "quick", out, verdicts, answer, model, engine;
         std::vector<std::string> bias, equivalence;
     };
     auto o = std::make_shared<Opts>();
@@ -141,9 +141,13 @@ void register_noise_command(CLI::App& app) {
         ->expected(2);
     cmd->add_option("--verdicts", o->verdicts,
                     "a diff.json: print its table cells' noise verdicts per quantity instead");
-    cmd->add_option(
-        "--model", o->model,
-        "with --verdicts: the noise model (default: experiments/noise/noise_model.json)");
+    cmd->add_option("--answer", o->answer,
+                    "a diff.json: print the README's answer tables from it (one per quantity "
+                    "family: the mean offset with its 95 % interval, the consistent cells, the "
+                    "paper rung, the verdict)");
+    cmd->add_option("--model", o->model,
+                    "with --verdicts or --answer: the noise model (default: "
+                    "experiments/noise/noise_model.json)");
     cmd->callback([o] {
         if (!o->equivalence.empty()) {
             const auto ref = label_path(o->equivalence[0], "--equivalence");
@@ -178,6 +182,16 @@ void register_noise_command(CLI::App& app) {
             write_outputs(o->out, "fidelity_bias",
                           report::noise::bias_to_json(bias, base.label, against.label, made),
                           text + "made with: " + made + "\n", "the fidelity bias");
+            return;
+        }
+        if (!o->answer.empty()) {
+            const auto model = noise_model_at(o->model);
+            const auto rows = report::noise::rejudge_diff(o->answer, ref::reference_dir(), &model);
+            const json::Value diff = json::parse_file(o->answer);
+            std::cout << report::noise::answer_markdown(
+                report::summary_stats(rows),
+                diff.has("why_we_differ") ? diff.at("why_we_differ") : json::Value(),
+                model.profile);
             return;
         }
         if (!o->verdicts.empty()) {

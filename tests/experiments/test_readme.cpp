@@ -1,7 +1,8 @@
 // experiments/README.md carries the registry's probe and metric tables between its markers: they
 // must be what `bafflebench metrics --markdown` prints now (a changed definition, unit or feed
-// must show in the README too). README.md quotes the committed reference report's figures
-// (reports/reference/diff.json): they must be what that diff.json says, rounded as printed.
+// must show in the README too). README.md's answer tables and experiments/README.md's notes of the
+// committed reference quote its figures (reports/reference/diff.json): they must be what that
+// diff.json says, rounded as printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -78,14 +79,14 @@ TEST(Readme, RegistryTablesAreCurrent) {
                                  "metrics --markdown`";
 }
 
-// README.md's "What you should get" answers at a glance with the committed reference's figures:
-// the rows that pass, and the medians of Tables 3-8 (diff.json summary_stats, the report's first
-// table). Each sentence is built here from diff.json, the direction word ("high", "low") from the
-// median's sign, and must be in the README as written: a figure that moved, or a sign read the
-// wrong way round, fails.
+// experiments/README.md's notes of the committed reference quote its figures: the rows that
+// pass, and the medians of Tables 3-8 (diff.json summary_stats, the report's first table). Each
+// sentence is built here from diff.json, the direction word ("high", "low") from the median's sign,
+// and must be in the README as written: a figure that moved, or a sign read the wrong way round,
+// fails.
 TEST(Readme, ReferenceFiguresAreTheCommittedDiffJson) {
     const std::string src = BB_SOURCE_DIR;
-    const std::string readme = one_line(slurp(src + "/README.md"));
+    const std::string readme = one_line(slurp(src + "/experiments/README.md"));
     ASSERT_FALSE(readme.empty());
     const bb::json::Value diff = bb::json::parse_file(src + "/reports/reference/diff.json");
     std::map<std::pair<std::string, std::string>, double> median;
@@ -132,15 +133,16 @@ TEST(Readme, ReferenceFiguresAreTheCommittedDiffJson) {
 
     for (const std::string& w : want)
         EXPECT_NE(readme.find(w), std::string::npos)
-            << "README.md does not say \"" << w << "\", which reports/reference/diff.json does";
+            << "experiments/README.md does not say \"" << w
+            << "\", which reports/reference/diff.json does";
 }
 
-// README.md's paragraph on the width: Table 6's R1 offset per particle size, the median over
-// the five slopes of diff.json's rows (the same cells as width-check.txt's "err W1" medians), at
-// one decimal like the summary above: the 7-10 mm range, then 12.5, 14 and 16 mm.
+// experiments/README.md's paragraph on the width: Table 6's R1 offset per particle size, the median
+// over the five slopes of diff.json's rows (the same cells as width-check.txt's "err W1" medians),
+// at one decimal like the summary above: the 7-10 mm range, then 12.5, 14 and 16 mm.
 TEST(Readme, Table6R1OffsetsBySizeAreTheCommittedDiffJson) {
     const std::string src = BB_SOURCE_DIR;
-    const std::string readme = one_line(slurp(src + "/README.md"));
+    const std::string readme = one_line(slurp(src + "/experiments/README.md"));
     const bb::json::Value diff = bb::json::parse_file(src + "/reports/reference/diff.json");
     std::map<double, std::vector<double>> by_size;  // diameter (mm) -> relative differences
     const std::string tail = " R1 F_peak";
@@ -167,5 +169,6 @@ TEST(Readme, Table6R1OffsetsBySizeAreTheCommittedDiffJson) {
                              pct(median(14), true) + " and " + pct(median(16), true) +
                              " % for 12.5, 14 and 16 mm";
     EXPECT_NE(readme.find(want), std::string::npos)
-        << "README.md does not say \"" << want << "\", which reports/reference/diff.json does";
+        << "experiments/README.md does not say \"" << want
+        << "\", which reports/reference/diff.json does";
 }

@@ -373,15 +373,50 @@ TEST(NoiseModelFile, CommittedNoiseVerdictsAreCurrent) {
     std::ifstream in(file);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find(now), std::string::npos) << "noise-verdicts.txt is stale; now:\n" << now;
-    // The README quotes its count of consistent cells.
+    // The notes of the committed reference (experiments/README.md) quote its count of consistent
+    // cells.
     int consistent = 0, judged = 0;
     for (const auto& s : stats) consistent += s.consistent, judged += s.noise_judged;
-    std::ifstream rd(fs::path(BB_SOURCE_DIR) / "README.md");
+    std::ifstream rd(fs::path(BB_SOURCE_DIR) / "experiments" / "README.md");
     std::string readme((std::istreambuf_iterator<char>(rd)), std::istreambuf_iterator<char>());
     std::replace(readme.begin(), readme.end(), '\n', ' ');  // a figure may wrap across lines
     const std::string quoted = std::to_string(consistent) + " of " + std::to_string(judged) +
                                " table cells are consistent";
-    EXPECT_NE(readme.find(quoted), std::string::npos) << "README should say: " << quoted;
+    EXPECT_NE(readme.find(quoted), std::string::npos)
+        << "experiments/README.md should say: " << quoted;
+}
+
+// README.md answers first: its answer tables, between their markers near the top, are what
+// `bafflebench noise --answer reports/reference/diff.json` prints now from the committed diff.json
+// and noise model, so a figure that moved with a regenerated reference, or was typed by hand,
+// fails here.
+TEST(NoiseModelFile, ReadmeAnswerTablesAreTheCommittedDiffJson) {
+    const fs::path diff = fs::path(BB_SOURCE_DIR) / "reports/reference/diff.json";
+    const nz::Model m = *nz::load_default();
+    const auto stats =
+        bb::report::summary_stats(nz::rejudge_diff(diff.string(), bb::ref::reference_dir(), &m));
+    const bb::json::Value d = bb::json::parse_file(diff.string());
+    const std::string want = nz::answer_markdown(
+        stats, d.has("why_we_differ") ? d.at("why_we_differ") : bb::json::Value(), m.profile);
+    std::ifstream rd(fs::path(BB_SOURCE_DIR) / "README.md");
+    const std::string readme((std::istreambuf_iterator<char>(rd)),
+                             std::istreambuf_iterator<char>());
+    const std::string begin = "<!-- answer:begin", end = "<!-- answer:end -->";
+    const size_t a = readme.find(begin), b = readme.find(end);
+    ASSERT_NE(a, std::string::npos) << "README.md has no answer:begin marker";
+    ASSERT_NE(b, std::string::npos) << "README.md has no answer:end marker";
+    const size_t body = readme.find('\n', a) + 1;
+    EXPECT_EQ(readme.substr(body, b - body), want)
+        << "README.md's answer tables are stale: put `bafflebench noise --answer "
+           "reports/reference/diff.json` between its markers";
+    // On the first screen: the tables start within the first 20 lines.
+    EXPECT_LT(std::count(readme.begin(), readme.begin() + static_cast<long>(a), '\n'), 20);
+    // Every quantity family is there, with its rows.
+    for (const char* family : {"Free flow", "Row forces", "Run-ups"})
+        EXPECT_NE(want.find(family), std::string::npos) << family;
+    EXPECT_EQ(std::count(want.begin(), want.end(), '\n'), 3 * 5 + 16 + 1 - 1)
+        << "3 families (title, blank, header, rule, blank) and 16 rows:\n"
+        << want;
 }
 
 }  // namespace
