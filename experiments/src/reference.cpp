@@ -281,6 +281,12 @@ std::string ship_reference(const ShipRequest& r) {
                 io::write_file_atomically((plots_out / e.path().filename()).string(),
                                           slurp(e.path()), "a report picture");
             }
+    // The self-contained index.html (pictures embedded) too, while it is small enough to commit.
+    constexpr std::uintmax_t kIndexLimit = 3u << 20;
+    const fs::path index_in = fs::path(r.report_dir) / "index.html";
+    fs::remove(out / "index.html");
+    if (fs::exists(index_in) && fs::file_size(index_in) <= kIndexLimit)
+        write_text(out / "index.html", slurp(index_in));
     // A new reference is the rerun a pending.json waited for.
     fs::remove(out / "pending.json");
     write_text(out / "report.md", slurp(report_md));
