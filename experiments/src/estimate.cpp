@@ -13,6 +13,7 @@
 #include "io/error.hpp"
 #include "io/json.hpp"
 #include "paper.hpp"
+#include "plan.hpp"
 #include "results_file.hpp"
 #include "tradeoff.hpp"
 #include "validate.hpp"
@@ -286,22 +287,28 @@ double Measurements::run_time(const Case& c, const Fidelity& f, std::string& sou
     return f.max_time;
 }
 
-Estimate estimate_run(const Case& c, const Fidelity& f, const RunOptions& o,
-                      const Measurements& m) {
+Estimate estimate_run(const CasePlan& plan, const RunOptions& o, const Measurements& m) {
+    const Case& c = plan.c;
+    const Fidelity& f = plan.f;
     Estimate e;
-    e.particles = particle_count(c, f);
+    e.particles = plan.particles;
     e.dt = f.time_step();
     e.horizon = f.max_time;
     e.steps = std::ceil(f.max_time / e.dt);
     e.run_time = m.run_time(c, f, e.run_time_source);
     e.particle_steps = static_cast<double>(e.particles) * e.run_time / e.dt;
     std::error_code ec;
-    if (!fs::exists(packing_path(c, f, o.cache_dir), ec))
+    if (!fs::exists(packing_path(plan, o.cache_dir), ec))
         e.packing_particle_steps =
             static_cast<double>(e.particles) * f.settle_max_time / f.nominal_time_step();
     e.rate = m.rate(c, f, o.threads);
     e.wall_s = (e.particle_steps + e.packing_particle_steps) / e.rate.per_s;
     return e;
+}
+
+Estimate estimate_run(const Case& c, const Fidelity& f, const RunOptions& o,
+                      const Measurements& m) {
+    return estimate_run(plan_case(c, f), o, m);
 }
 
 double Measurements::approach_time(std::string& source) const {

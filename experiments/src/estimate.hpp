@@ -19,6 +19,8 @@
 
 namespace bb::exp {
 
+struct CasePlan;
+
 // Used when nothing of a profile was measured (the order of the committed trade study's rates
 // at one thread, 3e6 to 1.2e7).
 inline constexpr double kAssumedRate = 5e6;
@@ -89,6 +91,7 @@ class Measurements {
     std::vector<Run> runs_;  // results files first, then trade-study rungs
 };
 
+Estimate estimate_run(const CasePlan& plan, const RunOptions& o, const Measurements& m);
 Estimate estimate_run(const Case& c, const Fidelity& f, const RunOptions& o, const Measurements& m);
 // A baffle run that will start from its twin's shared approach (approach.hpp): N t_a / Δt fewer
 // particle-steps.

@@ -12,6 +12,7 @@
 #include "io/error.hpp"
 #include "io/h5.hpp"
 #include "io/overlaps.hpp"
+#include "plan.hpp"
 #include "process.hpp"
 #include "rest_census.hpp"
 
@@ -55,12 +56,10 @@ namespace {
 // Bump when the preparation procedure changes: old cache files then no longer match.
 constexpr int kPrepVersion = 3;
 
-Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose,
-                     RestCensus* census) {
-    int mp, mf, mb;
-    // The packing choice "frictionless" settles without sphere-sphere friction: a denser block.
-    engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb, true,
-                                                f.choices.packing != "frictionless");
+Packing make_packing(const CasePlan& plan, int threads, bool verbose, RestCensus* census) {
+    const Case& c = plan.c;
+    const Fidelity& f = plan.f;
+    const int mf = plan.packing.flume, mp = plan.packing.particle;
     engine::SimulationConfig cfg;
     cfg.dt = f.nominal_time_step();
     cfg.gravity = {0, 0, -paper::kGravity};
@@ -68,17 +67,17 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
     cfg.threads = threads;
     cfg.force_dt = f.force_dt;
     cfg.label = c.name + " (packing)";
-    engine::Simulation sim(mt, cfg);
-    const double W = f.width_for(c);
+    engine::Simulation sim(plan.packing.table, cfg);
+    const double W = plan.width;
     sim.add_plane({0, 0, 0}, {0, 0, 1}, mf, "flume");
     sim.add_plane({0, 0, 0}, {1, 0, 0}, mf, "flume");              // back wall
     sim.add_plane({flume::kGateX, 0, 0}, {-1, 0, 0}, mf, "gate");  // trigger gate
     sim.add_plane({0, -0.5 * W, 0}, {0, 1, 0}, mf, "side");
     sim.add_plane({0, 0.5 * W, 0}, {0, -1, 0}, mf, "side");
 
-    const double mass = flume::kPaperMass * W / flume::kPaperWidth * f.mass_scale;
+    const double mass = plan.mass;
     std::vector<int> species;
-    const std::vector<long> counts = species_counts(c, f);
+    const std::vector<long>& counts = plan.counts;
     for (size_t k = 0; k < counts.size(); ++k)
         species.insert(species.end(), static_cast<size_t>(counts[k]), static_cast<int>(k));
     std::mt19937_64 rng(static_cast<unsigned long>(f.seed));
@@ -148,7 +147,9 @@ Packing make_packing(const Case& c, const Fidelity& f, int threads, bool verbose
 }
 }  // namespace
 
-std::string packing_key(const Case& c, const Fidelity& f) {
+std::string packing_key(const CasePlan& plan) {
+    const Case& c = plan.c;
+    const Fidelity& f = plan.f;
     char buf[512];
     std::string mix;
     for (const auto& s : c.mix) {
@@ -158,16 +159,16 @@ std::string packing_key(const Case& c, const Fidelity& f) {
     std::snprintf(buf, sizeof buf,
                   "prep=%d mix=%s periods=%d mass_scale=%.6g young=%.6g dt=%.6g skin=%.6g "
                   "settle_max=%.6g seed=%d",
-                  kPrepVersion, mix.c_str(), f.periods_for(c), f.mass_scale, f.young_factor(),
+                  kPrepVersion, mix.c_str(), plan.periods, f.mass_scale, f.young_factor(),
                   f.nominal_time_step(), f.skin_diameters, f.settle_max_time, f.seed);
     std::string key = buf;
     if (f.choices.packing != "table1") key += " packing=" + f.choices.packing;
     // The packing touches particles and the flume's walls: the floor matters only where it lifts
     // one of their moduli.
-    int mp, mf, mb;
-    const engine::MaterialTable mt = table1_materials(f.young_factor(), f.young_floor, mp, mf, mb);
-    const engine::MaterialTable bare = table1_materials(f.young_factor(), 0, mp, mf, mb);
-    for (int m : {mp, mf})
+    const engine::MaterialTable& mt = plan.packing.table;
+    int bp, bf, bb;
+    const engine::MaterialTable bare = table1_materials(f.young_factor(), 0, bp, bf, bb);
+    for (int m : {plan.packing.particle, plan.packing.flume})
         if (mt.material(m).young != bare.material(m).young) {
             std::snprintf(buf, sizeof buf, " %s_young=%.6g", mt.material(m).name.c_str(),
                           mt.material(m).young);
@@ -176,27 +177,22 @@ std::string packing_key(const Case& c, const Fidelity& f) {
     return key;
 }
 
+std::string packing_key(const Case& c, const Fidelity& f) { return plan_case(c, f).packing_key; }
+
 std::vector<long> species_counts(const Case& c, const Fidelity& f) {
-    const double mass = flume::kPaperMass * f.width_for(c) / flume::kPaperWidth * f.mass_scale;
-    std::vector<long> n;
-    for (const auto& s : c.mix) {
-        const double r = 0.5 * s.diameter;
-        n.push_back(
-            std::lround(mass * s.mass_fraction / (flume::kDensity * 4.0 / 3.0 * M_PI * r * r * r)));
-    }
-    return n;
+    return plan_case(c, f).counts;
 }
 
-long particle_count(const Case& c, const Fidelity& f) {
-    long n = 0;
-    for (long k : species_counts(c, f)) n += k;
-    return n;
+long particle_count(const Case& c, const Fidelity& f) { return plan_case(c, f).particles; }
+
+std::string packing_path(const CasePlan& plan, const std::string& cache_dir) {
+    return (std::filesystem::path(cache_dir) /
+            ("packing-" + plan.c.size_key() + "-" + hash_hex(plan.packing_key) + ".h5"))
+        .string();
 }
 
 std::string packing_path(const Case& c, const Fidelity& f, const std::string& cache_dir) {
-    return (std::filesystem::path(cache_dir) /
-            ("packing-" + c.size_key() + "-" + hash_hex(packing_key(c, f)) + ".h5"))
-        .string();
+    return packing_path(plan_case(c, f), cache_dir);
 }
 
 namespace {
@@ -238,10 +234,11 @@ std::string wall_problem(const Packing& p, double W, double limit) {
 }
 }  // namespace
 
-std::string packing_problem(const Packing& p, const Case& c, const Fidelity& f) {
+std::string packing_problem(const Packing& p, const CasePlan& plan) {
+    const Case& c = plan.c;
     const size_t n = p.pos.size();
     if (p.radius.size() != n || p.species.size() != n) return "its arrays differ in length";
-    const std::vector<long> want = species_counts(c, f);
+    const std::vector<long>& want = plan.counts;
     std::vector<long> have(want.size(), 0);
     for (size_t i = 0; i < n; ++i) {
         const int k = p.species[i];
@@ -261,7 +258,7 @@ std::string packing_problem(const Packing& p, const Case& c, const Fidelity& f) 
             return "it holds " + std::to_string(have[k]) + " spheres of species " +
                    std::to_string(k) + ", the case " + std::to_string(want[k]);
     const double limit = engine::SimulationConfig{}.max_overlap_ratio;
-    if (std::string w = wall_problem(p, f.width_for(c), limit); !w.empty()) return w;
+    if (std::string w = wall_problem(p, plan.width, limit); !w.empty()) return w;
     std::vector<double> xyz;
     xyz.reserve(3 * n);
     for (const Vec3& x : p.pos) xyz.insert(xyz.end(), {x.x, x.y, x.z});
@@ -271,6 +268,10 @@ std::string packing_problem(const Packing& p, const Case& c, const Fidelity& f) 
                " overlap by " + pct(o[0].ratio) + " of the smaller radius (limit " + pct(limit) +
                ")";
     return "";
+}
+
+std::string packing_problem(const Packing& p, const Case& c, const Fidelity& f) {
+    return packing_problem(p, plan_case(c, f));
 }
 
 void write_packing_cache(const std::string& path, const Packing& p) {
@@ -295,7 +296,7 @@ void write_packing_cache(const std::string& path, const Packing& p) {
     out.commit();
 }
 
-bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& f, Packing& out,
+bool read_packing_cache(const std::string& path, const CasePlan& plan, Packing& out,
                         std::string& why, bool& no_checksum) {
     no_checksum = false;
     if (!std::filesystem::exists(path)) {
@@ -303,7 +304,7 @@ bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& 
         return false;
     }
     Packing p;
-    p.key = packing_key(c, f);
+    p.key = plan.packing_key;
     try {
         h5::File file = h5::File::open(path);
         if (!file.has_attr("complete") || file.attr_double("complete") != 1) {
@@ -348,7 +349,7 @@ bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& 
         why = std::string("cannot be read (") + e.what() + ")";
         return false;
     }
-    if (const std::string bad = packing_problem(p, c, f); !bad.empty()) {
+    if (const std::string bad = packing_problem(p, plan); !bad.empty()) {
         why = "is not a valid start: " + bad;
         return false;
     }
@@ -356,9 +357,15 @@ bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& 
     return true;
 }
 
-Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
+bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& f, Packing& out,
+                        std::string& why, bool& no_checksum) {
+    return read_packing_cache(path, plan_case(c, f), out, why, no_checksum);
+}
+
+Packing settled_packing(const CasePlan& plan, const std::string& cache_dir, int threads,
                         bool verbose, RestCensus* census) {
-    const std::string path = packing_path(c, f, cache_dir);
+    const Case& c = plan.c;
+    const std::string path = packing_path(plan, cache_dir);
     auto loaded = [&](const Packing& p) {
         if (verbose)
             std::printf("packing %s: from cache %s (%zu spheres)\n", c.size_key().c_str(),
@@ -368,14 +375,14 @@ Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cac
     std::string why;
     bool no_checksum = false;
     Packing p;
-    if (read_packing_cache(path, c, f, p, why, no_checksum) && !no_checksum) return loaded(p);
+    if (read_packing_cache(path, plan, p, why, no_checksum) && !no_checksum) return loaded(p);
     // Preparing (or upgrading) a cache file: one process at a time; whoever waited finds the
     // file the other one wrote.
     const FileLock lock(path + ".lock", verbose ? "packing " + c.size_key() +
                                                       ": another process is preparing " + path +
                                                       "; waiting for it"
                                                 : "");
-    if (read_packing_cache(path, c, f, p, why, no_checksum)) {
+    if (read_packing_cache(path, plan, p, why, no_checksum)) {
         if (no_checksum) {
             write_packing_cache(path, p);
             if (verbose)
@@ -385,13 +392,18 @@ Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cac
     }
     if (verbose && why != "does not exist")
         std::printf("packing cache %s %s: rebuilding it\n", path.c_str(), why.c_str());
-    p = make_packing(c, f, threads, verbose, census);
-    p.key = packing_key(c, f);
-    if (const std::string bad = packing_problem(p, c, f); !bad.empty())
+    p = make_packing(plan, threads, verbose, census);
+    p.key = plan.packing_key;
+    if (const std::string bad = packing_problem(p, plan); !bad.empty())
         throw UserError(c.name + ": the packing just prepared is not a valid start (" + bad +
                         "); nothing was cached");
     write_packing_cache(path, p);
     return p;
+}
+
+Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
+                        bool verbose, RestCensus* census) {
+    return settled_packing(plan_case(c, f), cache_dir, threads, verbose, census);
 }
 
 }  // namespace bb::exp

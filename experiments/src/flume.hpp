@@ -12,6 +12,7 @@
 namespace bb::exp {
 
 class RestCensus;
+struct CasePlan;
 
 // Table 1 materials, every Young's modulus multiplied by `young_factor` (< 1 softens) but not
 // below `floor` when softened: uniform scaling would make the 1 GPa barrier 50x softer than
@@ -45,9 +46,12 @@ struct Packing {
 std::vector<long> species_counts(const Case& c, const Fidelity& f);
 long particle_count(const Case& c, const Fidelity& f);
 
-// Everything the packing of (c, f) depends on, stored in its cache file.
+// Everything the packing of a plan depends on, stored in its cache file (plan_case keeps it as
+// CasePlan::packing_key); the (c, f) forms resolve the plan first.
+std::string packing_key(const CasePlan& plan);
 std::string packing_key(const Case& c, const Fidelity& f);
-// The cache file the packing of (c, f) is stored in.
+// The cache file the packing of a plan is stored in.
+std::string packing_path(const CasePlan& plan, const std::string& cache_dir);
 std::string packing_path(const Case& c, const Fidelity& f, const std::string& cache_dir);
 
 // Loads the packing from the cache (cache/packing-<size>-<hash>.h5) or makes it and caches it.
@@ -58,6 +62,8 @@ std::string packing_path(const Case& c, const Fidelity& f, const std::string& ca
 // is used if its spheres are valid, and gets one.
 // With `census`, a packing prepared here (not one loaded from the cache) is booked in it as the
 // phase "packing: settling" (rest_census.hpp; the census changes nothing).
+Packing settled_packing(const CasePlan& plan, const std::string& cache_dir, int threads,
+                        bool verbose, RestCensus* census = nullptr);
 Packing settled_packing(const Case& c, const Fidelity& f, const std::string& cache_dir, int threads,
                         bool verbose, RestCensus* census = nullptr);
 
@@ -68,12 +74,15 @@ void write_packing_cache(const std::string& path, const Packing& p);
 // True with the packing stored in `path` for (c, f) in `out`; false with the reason in `why`
 // (missing, stale, partial, checksum mismatch, or the packing_problem). `no_checksum` is set for
 // an older file that has none (accepted when its spheres are valid).
+bool read_packing_cache(const std::string& path, const CasePlan& plan, Packing& out,
+                        std::string& why, bool& no_checksum);
 bool read_packing_cache(const std::string& path, const Case& c, const Fidelity& f, Packing& out,
                         std::string& why, bool& no_checksum);
 // Why `p` cannot start a run of (c, f), naming the spheres ("" when it can): sphere counts and
 // radii per species, finite positions, no sphere reaching into the block's walls (base, back wall,
 // gate, side walls) or into another sphere by more than the engine's overlap limit (0.3 of the
 // smaller radius: the overlap watchdog would stop the run at its first step).
+std::string packing_problem(const Packing& p, const CasePlan& plan);
 std::string packing_problem(const Packing& p, const Case& c, const Fidelity& f);
 
 }  // namespace bb::exp

@@ -20,6 +20,7 @@
 #include "flume.hpp"
 #include "hash.hpp"
 #include "io/error.hpp"
+#include "plan.hpp"
 #include "probes.hpp"
 #include "rest_census.hpp"
 #include "resume.hpp"
@@ -493,7 +494,9 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
     const auto wall0 = std::chrono::steady_clock::now();
     // The rest census (off by default) reads the state and changes nothing.
     const auto census = opt.rest_census ? std::make_unique<RestCensus>() : nullptr;
-    const Packing pk = settled_packing(c, f, opt.cache_dir, opt.threads, opt.verbose, census.get());
+    // The case at its profile, resolved once (plan.hpp): the packing and the scene read it.
+    const CasePlan plan = plan_case(c, f);
+    const Packing pk = settled_packing(plan, opt.cache_dir, opt.threads, opt.verbose, census.get());
     // Preparing a packing is paid once per size distribution and fidelity (it is cached): the
     // run's own cost is wall_time - packing_time.
     const double packing_time = seconds_since(wall0);
@@ -508,7 +511,7 @@ std::string run_case(const Case& c, const RunOptions& opt, RunRecord* record_out
         from = resumed->branched_from;
     else
         from = find_approach(c, f, opt, share);
-    FlumeScene scene = build_scene(c, f, pk, opt.threads);
+    FlumeScene scene = build_scene(plan, pk, opt.threads);
     if (!resumed && from && stops_before_save(*from, c, scene, f)) {
         if (opt.verbose) std::printf("  (its samples stop the run before the save: not used)\n");
         from.reset();

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "paper.hpp"
+#include "plan.hpp"
 
 namespace bb::exp {
 
@@ -103,20 +104,20 @@ json::Value scene_parameters(const Fidelity& f) {
     };
 }
 
-FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int threads) {
-    int mp, mf, mb;
-    engine::MaterialTable mt = scene_materials(f, mp, mf, mb);
+FlumeScene build_scene(const CasePlan& plan, const Packing& pk, int threads) {
+    const Case& c = plan.c;
+    const Fidelity& f = plan.f;
+    const int mp = plan.scene.particle, mf = plan.scene.flume, mb = plan.scene.barrier;
     FlumeScene s;
-    const int periods = f.periods_for(c);
-    s.width = f.width_for(c);
+    s.width = plan.width;
     const engine::SimulationConfig cfg = scene_config(c, f, threads, s.width);
     s.ledger = cfg.ledger;
-    s.sim = std::make_unique<engine::Simulation>(mt, cfg);
+    s.sim = std::make_unique<engine::Simulation>(plan.scene.table, cfg);
     engine::Simulation& sim = *s.sim;
     sim.add_box({-0.05, -1, -0.05}, {flume::kEndX, 1, 0}, mf, "flume");  // base, ends at the outlet
     sim.add_plane({0, 0, 0}, {1, 0, 0}, mf, "flume");                    // back wall
     s.baffle_material = mb;
-    if (c.baffles()) s.rows = add_rows(sim, f, periods, mb);
+    if (c.baffles()) s.rows = add_rows(sim, f, plan.periods, mb);
     if (f.choices.gate_speed > 0) {
         // The gate as a box 20 mm thick at the packing's gate face (x = 0.4 m), across every y,
         // taller than the block, lifted vertically.
@@ -130,9 +131,13 @@ FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int 
     for (size_t i = 0; i < pk.pos.size(); ++i)
         sim.add_particle(pk.pos[i], pk.radius[i], mp, pk.species[i]);
     s.dt_over_rayleigh = sim.dt_over_rayleigh();
-    s.width_scale = width_scale(c, f);
+    s.width_scale = plan.width_scale;
     s.e0 = sim.potential_energy() + sim.kinetic_energy();
     return s;
+}
+
+FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int threads) {
+    return build_scene(plan_case(c, f), pk, threads);
 }
 
 bool branch_scene(FlumeScene& s, const Case& c, const Fidelity& f, const std::string& state) {

@@ -47,6 +47,7 @@ json::Value scene_parameters(const Fidelity& f);
 // energy datum at the distal end (Eq. 3). The gate is gone at t = 0, or (gate_speed > 0) a 20 mm
 // box at the gate's face that rises at that speed from t = 0 and is removed when its lower edge
 // is a largest diameter above the block's top.
+FlumeScene build_scene(const CasePlan& plan, const Packing& pk, int threads);
 FlumeScene build_scene(const Case& c, const Fidelity& f, const Packing& pk, int threads);
 
 // The baffle scene `s` (built by build_scene) moved to the shared approach's save: the free

@@ -9,7 +9,9 @@
 #include "catalog.hpp"
 #include "fidelity.hpp"
 #include "flume.hpp"
+#include "hash.hpp"
 #include "io/error.hpp"
+#include "plan.hpp"
 #include "run.hpp"
 #include "scene.hpp"
 
@@ -80,4 +82,26 @@ TEST(WidthRule, ThePackingAndTheSceneFollowTheCaseWidth) {
     EXPECT_EQ(packing_key(small, q), packing_key(small, one));
     EXPECT_NEAR(width_scale(big, q), 0.3 / 0.2, 1e-15);
     EXPECT_NEAR(width_scale(small, q), 0.3 / 0.1, 1e-15);
+}
+
+// The plan of a case (plan.hpp) by hand: 16 mm at 35° at quick is two periods (0.2 m, forces x
+// 0.3/0.2 = 1.5), 40 kg x 0.2/0.3 = 26.667 kg of spheres of 2650 kg/m³ x 4/3 π (8 mm)³ =
+// 5.6833 g each: 4692 spheres; its packing key is the one the cache files are named by.
+TEST(WidthRule, ThePlanHoldsTheHandCountedWidthMassAndSpheres) {
+    const Case& c = find_case("mono-d16-a35-baffle");
+    const Fidelity q = load_fidelity("quick");
+    const CasePlan p = plan_case(c, q);
+    EXPECT_EQ(p.periods, 2);
+    EXPECT_NEAR(p.width, 0.2, 1e-15);
+    EXPECT_NEAR(p.width_scale, 1.5, 1e-12);
+    EXPECT_NEAR(p.mass, 40.0 * 0.2 / 0.3, 1e-12);
+    ASSERT_EQ(p.counts.size(), 1u);
+    EXPECT_EQ(p.counts[0], 4692);
+    EXPECT_EQ(p.particles, 4692);
+    EXPECT_EQ(p.packing_key, packing_key(c, q));
+    EXPECT_NE(packing_path(p, "cache").find(hash_hex(p.packing_key)), std::string::npos);
+    // Softened 1000x with a 50 MPa floor: spheres 50 MPa, flume 71 MPa, baffles at the floor.
+    EXPECT_NEAR(p.scene.table.material(p.scene.particle).young, 5e7, 1);
+    EXPECT_NEAR(p.scene.table.material(p.scene.flume).young, 7.1e7, 1);
+    EXPECT_NEAR(p.scene.table.material(p.scene.barrier).young, 5e7, 1);
 }
