@@ -542,15 +542,26 @@ json::Value to_json(const Model& m) {
          "variances on ln(delta) and slope, kept only when its likelihood-ratio p < 0.05. "
          "Regenerate with made_with; a test fails when the replicas it was made of have moved."},
         {"profile", m.profile},
+        {"profile_parameters", m.profile_parameters},
         {"replicas", reps},
         {"engine", m.engine},
         {"made_with", m.made_with},
         {"metrics", metrics}};
 }
 
+std::string profile_parameters(const std::string& profile) {
+    const json::Value all =
+        json::parse_file((fs::path(exp::experiments_dir()) / "fidelity.json").string());
+    if (!all.has(profile)) throw UserError("no profile '" + profile + "' in fidelity.json");
+    json::Value p = all.at(profile);
+    p.object_mut().erase("measured_error");
+    return json::dump(p, -1);
+}
+
 Model from_json(const json::Value& v, const std::string& source_name) {
     Model m;
     m.profile = v.at("profile").string(source_name + ": profile");
+    m.profile_parameters = v.get("profile_parameters", "");
     m.engine = v.get("engine", "");
     m.made_with = v.get("made_with", "");
     for (const auto& r : v.at("replicas").array(source_name + ": replicas"))
@@ -603,6 +614,7 @@ std::string render_text(const Model& m) {
     std::string t;
     char line[512];
     t += "# Noise model: relative scatter of one run at the '" + m.profile + "' profile\n";
+    if (!m.profile_parameters.empty()) t += "# profile parameters: " + m.profile_parameters + "\n";
     t += "# replicas: ";
     for (size_t i = 0; i < m.replicas.size(); ++i) t += (i ? "; " : "") + m.replicas[i];
     t += "\n# runs of: " + m.engine + "\n# made with: " + m.made_with + "\n#\n";

@@ -72,6 +72,9 @@ struct MetricNoise {
 
 struct Model {
     std::string profile;                // the fidelity profile the replicas ran at
+    // That profile's parameters as results record them (its fidelity_json without the
+    // documentation, the width rule included), when the model was made; "" in older models.
+    std::string profile_parameters;
     std::vector<std::string> replicas;  // where each replica came from, in order
     std::string engine;                 // git revisions of the runs
     std::string made_with;              // the command that regenerates it
@@ -137,6 +140,10 @@ std::string render_equivalence_text(const Equivalence& e, const std::string& ref
 
 json::Value to_json(const Model& m);
 Model from_json(const json::Value& v, const std::string& source_name);
+// A profile's entry of experiments/fidelity.json (without measured_error, which is
+// documentation) as compact JSON: what a noise model made at that profile stores.
+std::string profile_parameters(const std::string& profile);
+
 // Default file: experiments/noise/noise_model.json of the source tree; nullopt when absent.
 std::optional<Model> load_default();
 std::string default_path();

@@ -231,6 +231,7 @@ void register_noise_command(CLI::App& app) {
         std::vector<std::string> names;
         for (const auto& c : exp::case_set({o->set})) names.push_back(c.name);
         auto model = report::noise::build(src, names, o->profile, made);
+        model.profile_parameters = report::noise::profile_parameters(o->profile);
         if (!o->engine.empty()) model.engine = o->engine;
         const std::string text = report::noise::render_text(model);
         if (o->out.empty()) {

@@ -57,13 +57,6 @@ std::string probes_key(const Fidelity& f) {
     return sp == std::string::npos ? k : k.substr(sp + 1);
 }
 
-// The profile as a result records it (without measured_error, which is documentation).
-std::string profile_text(const Fidelity& f) {
-    json::Value j = f.to_json();
-    j.object_mut().erase("measured_error");
-    return json::dump(j, -1);
-}
-
 // Each dependency of a reference with what its change means; the keys pending.json may declare.
 const std::vector<std::pair<std::string, std::string>>& dependency_reasons() {
     static const std::vector<std::pair<std::string, std::string>> what = {
@@ -164,6 +157,12 @@ CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::strin
 }
 
 }  // namespace
+
+std::string profile_text(const Fidelity& f) {
+    json::Value j = f.to_json();
+    j.object_mut().erase("measured_error");
+    return json::dump(j, -1);
+}
 
 json::Value reference_dependencies(const std::string& fidelity, const std::string& reference_dir) {
     return reference_dependencies(load_fidelity(fidelity), reference_dir);

@@ -19,6 +19,10 @@ namespace bb::exp {
 // tables (hash of reference_tables/*.csv), scene (hash of scene_parameters: what builds the
 // flume scene), profile (hash of the profile as results record it) and engine_physics (the
 // engine's kPhysicsVersion).
+// The profile as a result records it (its to_json without measured_error, which is
+// documentation): the reference's stamp hashes it, the noise model stores it.
+std::string profile_text(const Fidelity& f);
+
 json::Value reference_dependencies(const std::string& fidelity, const std::string& reference_dir);
 // The same for a profile as given (a test changes one of its fields).
 json::Value reference_dependencies(const Fidelity& f, const std::string& reference_dir);

@@ -14,9 +14,12 @@
 #include <set>
 
 #include "catalog.hpp"
+#include "fidelity.hpp"
 #include "io/csv.hpp"
+#include "io/error.hpp"
 #include "io/json.hpp"
 #include "noise.hpp"
+#include "reference.hpp"
 #include "reference_tables.hpp"
 #include "report.hpp"
 #include "summary_stats.hpp"
@@ -324,6 +327,36 @@ TEST(NoiseModelFile, CommittedModelIsCurrent) {
         EXPECT_EQ(p->dof, mn.pooled.dof) << mn.metric;
     }
     EXPECT_GT(checked, 100);
+}
+
+// The noise model is a property of the profile (wider cases scatter less): the committed one
+// names the profile's parameters, width rule included, and they are the profile's now. A model
+// made before it stored them is accepted only while the reference's rerun that regenerates it is
+// declared pending (reports/reference/pending.json).
+TEST(NoiseModelFile, CommittedModelIsOfTheProfileOfNow) {
+    const std::string path = nz::default_path();
+    const nz::Model m = nz::from_json(bb::json::parse_file(path), path);
+    if (m.profile_parameters.empty()) {
+        EXPECT_TRUE(fs::exists(fs::path(BB_SOURCE_DIR) / "reports/reference/pending.json"))
+            << path << " names no profile parameters and no rerun is pending: regenerate it";
+        return;
+    }
+    EXPECT_EQ(m.profile_parameters, nz::profile_parameters(m.profile))
+        << path << " was made at another '" << m.profile << "' profile: regenerate it";
+}
+
+// What a model stores of its profile: fidelity.json's entry, the width rule included, and it
+// survives the file.
+TEST(NoiseModelFile, AModelKeepsItsProfilesParameters) {
+    const std::string q = nz::profile_parameters("quick");
+    EXPECT_NE(q.find("\"min_width_diameters\":10"), std::string::npos) << q;
+    EXPECT_EQ(q.find("measured_error"), std::string::npos) << q;
+    EXPECT_NE(q, nz::profile_parameters("fast"));
+    nz::Model m = flat_model(0.02, 0.05);
+    m.profile_parameters = q;
+    EXPECT_EQ(nz::from_json(nz::to_json(m), "m").profile_parameters, q);
+    EXPECT_NE(nz::render_text(m).find("# profile parameters: " + q), std::string::npos);
+    EXPECT_THROW(nz::profile_parameters("nonesuch"), bb::UserError);
 }
 
 }  // namespace
