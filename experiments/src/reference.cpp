@@ -158,6 +158,21 @@ CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::strin
 
 }  // namespace
 
+std::string portable_text(std::string text, const std::string& results_dir) {
+    const auto replace_all = [&](const std::string& from, const std::string& to) {
+        if (from.empty()) return;
+        for (size_t at = text.find(from); at != std::string::npos;
+             at = text.find(from, at + to.size()))
+            text.replace(at, from.size(), to);
+    };
+    std::error_code ec;
+    const std::string abs = fs::weakly_canonical(fs::absolute(results_dir), ec).string();
+    for (const std::string& d : {results_dir, abs})
+        if (!d.empty() && d[0] == '/') replace_all(d, "DIR_results");
+    replace_all(std::string(BB_SOURCE_DIR) + "/", "");
+    return text;
+}
+
 std::string profile_text(const Fidelity& f) {
     json::Value j = f.to_json();
     j.object_mut().erase("measured_error");
@@ -280,17 +295,20 @@ std::string ship_reference(const ShipRequest& r) {
                 io::write_file_atomically((plots_out / e.path().filename()).string(),
                                           slurp(e.path()), "a report picture");
             }
+    const auto portable = [&](const std::string& text) {
+        return portable_text(text, r.results_dir);
+    };
     // The self-contained index.html (pictures embedded) too, while it is small enough to commit.
     constexpr std::uintmax_t kIndexLimit = 3u << 20;
     const fs::path index_in = fs::path(r.report_dir) / "index.html";
     fs::remove(out / "index.html");
     if (fs::exists(index_in) && fs::file_size(index_in) <= kIndexLimit)
-        write_text(out / "index.html", slurp(index_in));
+        write_text(out / "index.html", portable(slurp(index_in)));
     // A new reference is the rerun a pending.json waited for.
     fs::remove(out / "pending.json");
-    write_text(out / "report.md", slurp(report_md));
-    write_text(out / "diff.json", slurp(diff));
-    write_text(out / "fit.json", slurp(fit));
+    write_text(out / "report.md", portable(slurp(report_md)));
+    write_text(out / "diff.json", portable(slurp(diff)));
+    write_text(out / "fit.json", portable(slurp(fit)));
     write_text(out / "cases.csv", t.csv);
     json::Array revs;
     for (const auto& v : t.revisions) revs.push_back(v);

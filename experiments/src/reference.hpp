@@ -19,6 +19,11 @@ namespace bb::exp {
 // tables (hash of reference_tables/*.csv), scene (hash of scene_parameters: what builds the
 // flume scene), profile (hash of the profile as results record it) and engine_physics (the
 // engine's kPhysicsVersion).
+// `text` (a report, its diff.json or fit) with no machine's path: the source tree's own paths
+// relative to it, an absolute results folder (a study kept outside the checkout) as DIR_results.
+// What ship_reference writes.
+std::string portable_text(std::string text, const std::string& results_dir);
+
 // The profile as a result records it (its to_json without measured_error, which is
 // documentation): the reference's stamp hashes it, the noise model stores it.
 std::string profile_text(const Fidelity& f);

@@ -230,6 +230,39 @@ TEST(Reference, AnotherProbeKeyOrAMissingFileIsStale) {
     EXPECT_EQ(stale[1], "no cases.csv");
 }
 
+// What the reference ships names no machine's path: a results folder outside the checkout
+// becomes DIR_results (given absolute, or as written), the source tree's paths become relative.
+TEST(Reference, ShippedTextNamesNoMachinePath) {
+    const std::string src = std::string(BB_SOURCE_DIR) + "/";
+    const std::string text = "results: /srv/studies/seed1, tables: " + src +
+                             "reference_tables; File: `" + src +
+                             "experiments/tradeoff/a.json`; /srv/studies/seed1/tradeoff holds none";
+    EXPECT_EQ(exp::portable_text(text, "/srv/studies/seed1"),
+              "results: DIR_results, tables: reference_tables; File: "
+              "`experiments/tradeoff/a.json`; DIR_results/tradeoff holds none");
+    EXPECT_EQ(exp::portable_text("results: results", "results"), "results: results");
+}
+
+// The committed reference's text files name no machine's path (pictures embedded in index.html
+// aside: base64 may spell anything).
+TEST(Reference, CommittedReferenceNamesNoMachinePath) {
+    const fs::path dir = fs::path(BB_SOURCE_DIR) / "reports" / "reference";
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string ext = e.path().extension().string();
+        if (ext != ".md" && ext != ".json" && ext != ".txt" && ext != ".csv" && ext != ".html")
+            continue;
+        std::ifstream in(e.path());
+        std::string t((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        for (size_t a = t.find("base64,"); a != std::string::npos; a = t.find("base64,", a)) {
+            const size_t b = t.find_first_of("\"')", a);
+            t.erase(a, (b == std::string::npos ? t.size() : b) - a);
+        }
+        EXPECT_EQ(t.find(BB_SOURCE_DIR), std::string::npos) << e.path();
+        for (const char* prefix : {"/home/", "/root/", "/tmp/", "/work/", "/Users/"})
+            EXPECT_EQ(t.find(prefix), std::string::npos) << e.path() << " names " << prefix;
+    }
+}
+
 TEST(Reference, NoStampIsStaleAndShippingWithoutAReportIsRefused) {
     const fs::path d = test::scratch_dir("ref_none");
     const auto stale = exp::reference_staleness(d.string(), ref::reference_dir());
