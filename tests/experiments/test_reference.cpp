@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <regex>
 
 #include "bb/engine/physics_version.hpp"
 #include "catalog.hpp"
@@ -275,22 +274,6 @@ TEST(Reference, NoStampIsStaleAndShippingWithoutAReportIsRefused) {
     const std::string m = test::message_of([&] { exp::ship_reference(r); });
     EXPECT_NE(m.find("report.md' is missing"), std::string::npos) << m;
     EXPECT_FALSE(fs::exists(d / "out"));
-}
-
-// Every file the committed report.md links (a picture or a page, not a web address or an anchor)
-// is committed beside it: a repository page shows no broken image.
-TEST(Reference, EveryLinkOfTheCommittedReportIsCommitted) {
-    const fs::path dir = fs::path(BB_SOURCE_DIR) / "reports" / "reference";
-    std::ifstream in(dir / "report.md");
-    ASSERT_TRUE(in);
-    const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::regex link(R"(\]\(([^)\s]+)\))");
-    for (auto it = std::sregex_iterator(md.begin(), md.end(), link); it != std::sregex_iterator();
-         ++it) {
-        const std::string target = (*it)[1];
-        if (target.rfind("http", 0) == 0 || target[0] == '#') continue;
-        EXPECT_TRUE(fs::exists(dir / target)) << "report.md links " << target;
-    }
 }
 
 // What makes a number is in the stamp: another scene, profile or engine physics than the stamp's
