@@ -21,6 +21,9 @@ inline constexpr double kEndX = paper::kFlumeLength;
 inline constexpr double kPaperWidth = paper::kFlumeWidth;    // W_F
 inline constexpr double kPaperMass = paper::kReleaseMass;    // kg for W_F
 inline constexpr double kDensity = paper::kParticleDensity;  // ρ_s
+// W_F / W: what a scene of simulated width W multiplies its row forces and masses by, to report
+// them per the paper's width.
+inline constexpr double width_scale(double W) { return kPaperWidth / W; }
 
 // A slab of the flume, x in [lo, hi), over the whole depth and width.
 struct Slab {

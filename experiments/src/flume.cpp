@@ -179,10 +179,6 @@ std::string packing_key(const CasePlan& plan) {
 
 std::string packing_key(const Case& c, const Fidelity& f) { return plan_case(c, f).packing_key; }
 
-std::vector<long> species_counts(const Case& c, const Fidelity& f) {
-    return plan_case(c, f).counts;
-}
-
 long particle_count(const Case& c, const Fidelity& f) { return plan_case(c, f).particles; }
 
 std::string packing_path(const CasePlan& plan, const std::string& cache_dir) {

@@ -41,9 +41,8 @@ struct Packing {
     std::string key;  // everything it depends on
 };
 
-// Spheres per species of the case's packing (Table 2 read as mass fractions, the simulated width's
-// share of the paper's mass): what the packing holds and what sweep and tradeoff estimate with.
-std::vector<long> species_counts(const Case& c, const Fidelity& f);
+// Spheres in the case's packing (CasePlan::particles: Table 2 read as mass fractions of the
+// simulated width's share of the paper's mass), for callers without a plan.
 long particle_count(const Case& c, const Fidelity& f);
 
 // Everything the packing of a plan depends on, stored in its cache file (plan_case keeps it as

@@ -13,7 +13,7 @@ CasePlan plan_case(const Case& c, const Fidelity& f) {
     p.f = f;
     p.periods = f.periods_for(c);
     p.width = f.width_for(c);
-    p.width_scale = flume::kPaperWidth / p.width;
+    p.width_scale = flume::width_scale(p.width);
     // Table 2 read as mass fractions of the simulated width's share of the paper's 40 kg.
     p.mass = flume::kPaperMass * p.width / flume::kPaperWidth * f.mass_scale;
     for (const auto& s : c.mix) {

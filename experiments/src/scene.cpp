@@ -53,8 +53,6 @@ std::array<std::vector<int>, 2> add_rows(engine::Simulation& sim, const Fidelity
 }
 }  // namespace
 
-double width_scale(const Case& c, const Fidelity& f) { return flume::kPaperWidth / f.width_for(c); }
-
 namespace {
 engine::MaterialTable scene_materials(const Fidelity& f, int& mp, int& mf, int& mb) {
     return table1_materials(f.young_factor(), f.young_floor, mp, mf, mb,
@@ -89,7 +87,7 @@ json::Value scene_parameters(const Fidelity& f) {
         }
         const double w = 0.1 * k;
         widths.push_back(json::Object{
-            {"width", w}, {"width_scale", flume::kPaperWidth / w}, {"baffle_centres", rows}});
+            {"width", w}, {"width_scale", flume::width_scale(w)}, {"baffle_centres", rows}});
     }
     return json::Object{
         {"scene_version", kSceneVersion},

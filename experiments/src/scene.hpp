@@ -33,10 +33,6 @@ struct FlumeScene {
     bool release_gate();
 };
 
-// W_F / W: the factor the scene of `c` at `f` multiplies its row forces and masses by, to report
-// them per the paper's 0.3 m (build_scene's FlumeScene::width_scale).
-double width_scale(const Case& c, const Fidelity& f);
-
 // Everything build_scene takes from outside the case and the packing, for the reference's stamp:
 // the scene's version (bumped when build_scene changes what it builds), the flume's constants,
 // the width rule and, for every width it can pick, the width, its width_scale and the baffle

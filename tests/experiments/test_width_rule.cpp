@@ -80,8 +80,8 @@ TEST(WidthRule, ThePackingAndTheSceneFollowTheCaseWidth) {
     EXPECT_NE(packing_key(big, q).find("periods=2"), std::string::npos) << packing_key(big, q);
     EXPECT_NE(packing_key(big, q), packing_key(big, one));
     EXPECT_EQ(packing_key(small, q), packing_key(small, one));
-    EXPECT_NEAR(width_scale(big, q), 0.3 / 0.2, 1e-15);
-    EXPECT_NEAR(width_scale(small, q), 0.3 / 0.1, 1e-15);
+    EXPECT_NEAR(plan_case(big, q).width_scale, 0.3 / 0.2, 1e-15);
+    EXPECT_NEAR(plan_case(small, q).width_scale, 0.3 / 0.1, 1e-15);
 }
 
 // The plan of a case (plan.hpp) by hand: 16 mm at 35° at quick is two periods (0.2 m, forces x

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -45,9 +46,10 @@ std::vector<std::string> image_links(const std::string& md) {
     return out;
 }
 
-// The images of `md` (relative to `dir`) that headless Chromium cannot decode: each is loaded in
-// one page whose script writes every image's natural width into the DOM after the page loaded.
-// Empty when Chromium is absent (the caller skips) or when every image decodes.
+std::vector<std::string> broken_html_images(const fs::path& html, const fs::path& scratch);
+
+// The images of `md_file` (its links relative to its folder) that headless Chromium cannot
+// decode: one page holding them all, judged as any HTML page is. Empty when every image decodes.
 std::vector<std::string> broken_images(const fs::path& md_file, const fs::path& scratch) {
     const std::vector<std::string> imgs = image_links(bbtest::slurp(md_file));
     if (imgs.empty()) return {};
@@ -56,27 +58,14 @@ std::vector<std::string> broken_images(const fs::path& md_file, const fs::path& 
     {
         std::ofstream h(page);
         h << "<!doctype html><html><body>\n";
-        for (size_t i = 0; i < imgs.size(); ++i)
-            h << "<img id='i" << i << "' src='file://"
-              << fs::absolute(md_file.parent_path() / imgs[i]).string() << "'>\n";
-        h << "<pre id='out'></pre><script>window.addEventListener('load', () => {"
-             "let s = ''; document.querySelectorAll('img').forEach(im => {"
-             "s += im.id + '=' + im.naturalWidth + ';'; });"
-             "document.getElementById('out').textContent = 'WIDTHS:' + s + ':END'; });"
-             "</script></body></html>\n";
+        for (const std::string& im : imgs)
+            h << "<img src='file://" << fs::absolute(md_file.parent_path() / im).string() << "'>\n";
+        h << "</body></html>\n";
     }
-    const fs::path dom = scratch / "dom.html";
-    if (!bbtest::chromium(page, scratch / "profile", "--virtual-time-budget=10000 --dump-dom", dom))
-        return {"chromium failed on " + page.string()};
-    const std::string d = bbtest::slurp(dom);
-    const auto a = d.find("WIDTHS:"), b = d.find(":END");
-    if (a == std::string::npos || b == std::string::npos) return {"no widths in the DOM"};
-    const std::string widths = d.substr(a + 7, b - a - 7);
     std::vector<std::string> broken;
-    for (size_t i = 0; i < imgs.size(); ++i) {
-        char zero[32];  // "i<k>=0;": image k decoded to no pixels
-        std::snprintf(zero, sizeof zero, "i%zu=0;", i);
-        if (widths.find(zero) != std::string::npos) broken.push_back(imgs[i]);
+    for (const std::string& k : broken_html_images(page, scratch / "page")) {
+        if (k.rfind("image ", 0) != 0) return {k};  // Chromium failed: say so
+        broken.push_back(imgs[std::stoul(k.substr(6))]);
     }
     return broken;
 }
@@ -154,8 +143,10 @@ TEST(CommittedPictures, EveryLinkOfTheCommittedReportIsACommittedFile) {
     EXPECT_LT(bytes, 5u << 20) << "reports/reference/ holds " << bytes << " bytes";
 }
 
-// The images of an HTML page that do not decode: the page copied with a script that writes
-// every image's natural width into the DOM once it has loaded.
+namespace {
+
+// The images of an HTML page that do not decode, as "image <k>" (k in document order): the page
+// copied with a script that writes every image's natural width into the DOM once it has loaded.
 std::vector<std::string> broken_html_images(const fs::path& html, const fs::path& scratch) {
     std::string page = bbtest::slurp(html);
     const auto body = page.rfind("</body>");
@@ -170,13 +161,17 @@ std::vector<std::string> broken_html_images(const fs::path& html, const fs::path
     const fs::path dom = scratch / "dom.html";
     if (!bbtest::chromium(scratch / "index.html", scratch / "profile",
                           "--virtual-time-budget=10000 --dump-dom", dom))
-        return {"chromium failed"};
+        return {"chromium failed on " + html.string()};
     const std::string d = bbtest::slurp(dom);
     const auto a = d.find("BROKEN:"), b = d.find(":END");
     if (a == std::string::npos || b == std::string::npos) return {"no result in the DOM"};
-    const std::string s = d.substr(a + 7, b - a - 7);
-    return s.empty() ? std::vector<std::string>{} : std::vector<std::string>{"images " + s};
+    std::vector<std::string> out;
+    std::stringstream ks(d.substr(a + 7, b - a - 7));
+    for (std::string k; std::getline(ks, k, ';');) out.push_back("image " + k);
+    return out;
 }
+
+}  // namespace
 
 TEST(CommittedPictures, EveryPictureOfTheCommittedReportRenders) {
     if (!bbtest::chromium_available()) GTEST_SKIP() << "no /usr/bin/chromium";
@@ -184,8 +179,7 @@ TEST(CommittedPictures, EveryPictureOfTheCommittedReportRenders) {
     const fs::path dir = scratch("bb_pictures_committed");
     EXPECT_EQ(broken_images(ref / "report.md", dir / "md"), std::vector<std::string>{});
     if (fs::exists(ref / "index.html")) {
-        EXPECT_EQ(broken_html_images(ref / "index.html", dir / "html"),
-                  std::vector<std::string>{});
+        EXPECT_EQ(broken_html_images(ref / "index.html", dir / "html"), std::vector<std::string>{});
     }
     fs::remove_all(dir);
 }
@@ -199,6 +193,6 @@ TEST(CommittedPictures, ABrokenImageOfAnHtmlPageIsFound) {
            "Qd1PeAAAADElEQVQI12P4//8/AAX+Av7czFnnAAAAAElFTkSuQmCC'>"
            "<img src='data:image/png;base64,bm90IGEgcGljdHVyZQ=='></body></html>";
     EXPECT_EQ(broken_html_images(dir / "page.html", dir / "s"),
-              std::vector<std::string>{"images 1;"});
+              std::vector<std::string>{"image 1"});
     fs::remove_all(dir);
 }

@@ -447,9 +447,8 @@ TEST(NoiseModelFile, ReadmeAnswerTablesAreTheCommittedDiffJson) {
     // Every quantity family is there, with its rows.
     for (const char* family : {"Free flow", "Row forces", "Run-ups"})
         EXPECT_NE(want.find(family), std::string::npos) << family;
-    EXPECT_EQ(std::count(want.begin(), want.end(), '\n'), 3 * 5 + 16 + 1 - 1)
-        << "3 families (title, blank, header, rule, blank) and 16 rows:\n"
-        << want;
+    // 3 families of 5 lines each (title, blank, header, rule, trailing blank) and 16 rows.
+    EXPECT_EQ(std::count(want.begin(), want.end(), '\n'), 31) << want;
 }
 
 }  // namespace
