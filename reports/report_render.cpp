@@ -83,9 +83,11 @@ std::string noise_intro(const Inputs& in) {
            "|ours/published − 1| / σ_d ≤ 2, `differs` beyond. Per quantity, the mean offset with "
            "its 95 % Student-t interval over the cells; the words: differs (interval excludes "
            "0), reproduces (holds 0 and lies within the paper's resolution), cannot decide. "
-           "Quick's bias against fast (the bias column, where measured) is not the bias against "
-           "the paper's own set-up (fast is still one period), so the words are about our "
-           "profile, not about the physics at paper fidelity.";
+           "Quick's bias against fast (the bias column, where measured) is that of quick's "
+           "stiffness, skin and end time, both profiles on one period: it is not the bias against "
+           "the paper's own set-up (fast is one period, quick widens only the cases its width rule "
+           "names), so the words are about our profile, not about the physics at paper "
+           "fidelity.";
 }
 
 std::string noise_cells(const Row& r) {
@@ -202,7 +204,7 @@ void html_stats_table(const Inputs& in, const Outcome& res, std::ostringstream& 
       << (in.bias ? "quick's bias against fast (quick / fast − 1, %, paired over the bias set; "
                     "intervals in the report.md verdict table and "
                     "experiments/noise/fidelity_bias.txt) and the mean offset expected at fast; "
-                    "fast is still one period, so the verdict is about the quick profile. "
+                    "both on one period, so the verdict is about the quick profile. "
                   : "quick's bias against fast and the offset expected there: not measured, so "
                     "the verdict is about the quick profile. ")
       << "Medians, IQRs and bands: Summary, below.</p>\n";
