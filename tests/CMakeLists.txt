@@ -50,3 +50,10 @@ set_tests_properties(slurm_integration PROPERTIES LABELS "unit;integration" TIME
 # `ctest -L portable`).
 add_test(NAME portable_bits COMMAND ${CMAKE_SOURCE_DIR}/scripts/portable_bits.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(portable_bits PROPERTIES LABELS "heavy;portable" TIMEOUT 5400 RUN_SERIAL TRUE)
+
+# reports/reference/width-check-two-periods.txt is what scripts/width_check_two_periods.py prints
+# from the committed reference, width check and noise model (a regenerated reference moves it).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME width_check_two_periods
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/width_check_two_periods.py --check)
+set_tests_properties(width_check_two_periods PROPERTIES LABELS "unit" TIMEOUT 60)

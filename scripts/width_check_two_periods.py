@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""The width rule, checked after the rerun: the widened cases at two periods against three.
+
+    scripts/width_check_two_periods.py [--check]
+
+quick's width rule (experiments/README.md, "The width rule") gives the 12.5, 14 and 16 mm cases
+two baffle periods. Before the rule, the width check (reports/reference/width-check.txt) ran the
+15 baffle cases of those sizes at quick with the paper's three periods. This compares them with
+the committed reference's runs of the same cases (reports/reference/cases.csv, two periods):
+per size and metric, the mean log-ratio three / two periods over the five slopes, and its z
+against the noise model (experiments/noise/noise_model.json, the pooled sigma of one baffle run:
+a difference of two runs has sqrt 2 sigma, a mean of n such differences sqrt 2 sigma / sqrt n).
+Both sides are packing seed 1 of different scenes and engine builds, so each difference is one of
+two independent realisations, as the z assumes.
+
+It prints the table; with --check it exits 1 when reports/reference/width-check-two-periods.txt
+is not what it prints now (a test runs that).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REF = os.path.join(ROOT, "reports", "reference")
+OUT = os.path.join(REF, "width-check-two-periods.txt")
+METRICS = ["F_R1_peak", "F_R2_peak", "runup_R1_max", "runup_R2_max"]
+SIZES = ["12.5", "14", "16"]
+SLOPES = [25, 30, 35, 40, 45]
+
+
+def three_periods():
+    """(case, metric) -> the W3 value of width-check.txt."""
+    out = {}
+    with open(os.path.join(REF, "width-check.txt")) as f:
+        for line in f:
+            fields = line.split()
+            if not fields or line.startswith("#") or fields[0] == "case":
+                continue
+            out[(fields[0], fields[1])] = float(fields[3])
+    return out
+
+
+def two_periods():
+    """(case, metric) -> the committed reference's value, and case -> its periods."""
+    values, periods = {}, {}
+    with open(os.path.join(REF, "cases.csv")) as f:
+        for row in csv.DictReader(f):
+            periods[row["case"]] = row.get("periods", "")
+            for m in METRICS:
+                if row.get(m):
+                    values[(row["case"], m)] = float(row[m])
+    return values, periods
+
+
+def sigma(model, metric):
+    for m in model["metrics"]:
+        if m["metric"] == metric and m["variant"] == "baffle":
+            return m["pooled"]["sigma"]
+    raise SystemExit("no baffle sigma of %s in the noise model" % metric)
+
+
+def table():
+    w3 = three_periods()
+    w2, periods = two_periods()
+    with open(os.path.join(ROOT, "experiments", "noise", "noise_model.json")) as f:
+        model = json.load(f)
+    lines = [
+        "# Width check after the rerun: the 12.5, 14 and 16 mm baffle cases at two periods (the",
+        "# committed reference, reports/reference/cases.csv) against three (width-check.txt's W3).",
+        "# made with: scripts/width_check_two_periods.py (its docstring has the statistics)",
+        "# mean: exp(mean over the five slopes of ln(W3 / W2)) - 1; z: that mean log-ratio over",
+        "# sqrt 2 sigma / sqrt 5, sigma the noise model's pooled sigma of one baffle run.",
+        "#",
+        "%-14s %6s %3s %8s %12s %8s %7s" % ("metric", "size", "n", "periods", "mean W3/W2", "sigma", "z"),
+    ]
+    for metric in METRICS:
+        s = sigma(model, metric)
+        for size in SIZES:
+            cases = ["mono-d%s-a%d-baffle" % (size, a) for a in SLOPES]
+            ratios = [math.log(w3[(c, metric)] / w2[(c, metric)]) for c in cases]
+            n = len(ratios)
+            mean = sum(ratios) / n
+            z = mean / (math.sqrt(2) * s / math.sqrt(n))
+            p = sorted({periods[c] for c in cases})
+            lines.append(
+                "%-14s %4s mm %3d %8s %+10.1f %% %6.1f %% %+7.2f"
+                % (metric, size, n, "/".join(p), 100 * (math.exp(mean) - 1), 100 * s, z)
+            )
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="compare with the committed file")
+    args = ap.parse_args()
+    text = table()
+    if not args.check:
+        sys.stdout.write(text)
+        return 0
+    try:
+        with open(OUT) as f:
+            have = f.read()
+    except OSError:
+        have = ""
+    if have != text:
+        sys.stderr.write("%s is stale; now:\n%s" % (os.path.relpath(OUT, ROOT), text))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
