@@ -15,6 +15,8 @@
 #include "catalog.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
+#include "reference_tables.hpp"
+#include "registry.hpp"
 #include "text.hpp"
 
 namespace bb::report::noise {
@@ -169,11 +171,16 @@ std::vector<std::string> metric_columns(const csv::Table& t) {
     return {start + 1, t.header.end()};
 }
 
-// The metrics are the columns of the first cases.csv among the sources.
+// The metrics are the columns of the first cases.csv among the sources; sources that are all
+// results folders (e.g. fast against paper) compare the metrics a reference's cases.csv would
+// hold now.
 std::vector<std::string> metrics_of(const std::vector<ReplicaSource>& sources) {
     for (const auto& s : sources)
         if (is_cases_csv(s.path)) return metric_columns(csv::read_file(s.path));
-    throw UserError("no cases.csv among the sources: its columns name the metrics");
+    std::vector<std::string> names;
+    for (const metrics::Metric* m : metrics::compared(ref::reference_dir()))
+        names.push_back(m->name);
+    return names;
 }
 
 struct SourceValues {

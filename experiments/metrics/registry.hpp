@@ -168,6 +168,9 @@ std::optional<double> value(const std::string& metric, const std::string& case_n
 
 // The claims.csv ids and table cells a metric feeds, read from the reference folder.
 std::vector<std::string> feeds(const Metric& m, const std::string& reference_dir);
+// The case metrics a table cell or a claim reads (not the pair metrics), in registry order: the
+// metric columns of a reference's cases.csv.
+std::vector<const Metric*> compared(const std::string& reference_dir);
 // `bafflebench metrics [--json]`.
 json::Value registry_json(const std::string& reference_dir);
 std::string registry_text(const std::string& reference_dir);

@@ -102,6 +102,13 @@ std::vector<std::string> feeds(const Metric& m, const std::string& reference_dir
     return out;
 }
 
+std::vector<const Metric*> compared(const std::string& reference_dir) {
+    std::vector<const Metric*> out;
+    for (const auto& m : all())
+        if (!m.pair() && !feeds(m, reference_dir).empty()) out.push_back(&m);
+    return out;
+}
+
 json::Value registry_json(const std::string& reference_dir) {
     json::Array ps, ms;
     for (const auto& p : probes())

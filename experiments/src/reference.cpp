@@ -74,14 +74,6 @@ const std::vector<std::pair<std::string, std::string>>& dependency_reasons() {
     return what;
 }
 
-// The case metrics a table cell or a claim reads: the CSV's columns.
-std::vector<const metrics::Metric*> compared_metrics(const std::string& reference_dir) {
-    std::vector<const metrics::Metric*> out;
-    for (const auto& m : metrics::all())
-        if (!m.pair() && !metrics::feeds(m, reference_dir).empty()) out.push_back(&m);
-    return out;
-}
-
 std::string csv_field(const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
     std::string q = "\"";
@@ -108,7 +100,7 @@ struct CasesTable {
 };
 
 CasesTable cases_table(const ShipRequest& r, const Fidelity& f, const std::string& ref_dir) {
-    const auto cols = compared_metrics(ref_dir);
+    const auto cols = metrics::compared(ref_dir);
     CasesTable t;
     std::string& csv = t.csv;
     csv =

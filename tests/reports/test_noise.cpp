@@ -21,6 +21,7 @@
 #include "noise.hpp"
 #include "reference.hpp"
 #include "reference_tables.hpp"
+#include "registry.hpp"
 #include "report.hpp"
 #include "summary_stats.hpp"
 #include "tradeoff.hpp"
@@ -561,4 +562,18 @@ TEST(NoiseEquivalence, CountsCellsAgainstTheBinomialAndCatchesAShift) {
     EXPECT_EQ(s.shifted[0], "free u_f_max");
     EXPECT_FALSE(s.pass());
     fs::remove_all(d);
+}
+
+// `noise --bias fast=DIR paper=DIR` has no cases.csv to name the metrics: it compares the metrics
+// a reference's cases.csv holds, which must be the committed reference's metric columns.
+TEST(NoiseModelFile, FoldersOnlyBiasComparesTheReferencesMetricColumns) {
+    const auto ref =
+        bb::csv::read_file((fs::path(BB_SOURCE_DIR) / "reports/reference/cases.csv").string());
+    const auto start = std::find(ref.header.begin(), ref.header.end(), "end_reason");
+    ASSERT_NE(start, ref.header.end());
+    const std::vector<std::string> columns(start + 1, ref.header.end());
+    std::vector<std::string> compared;
+    for (const auto* m : bb::metrics::compared(bb::ref::reference_dir()))
+        compared.push_back(m->name);
+    EXPECT_EQ(compared, columns);
 }
