@@ -425,9 +425,10 @@ def parity_panel(ax, sel, norm, cmap):
 def parity_axes(ax, sel, norm, cmap, title, narrow=False):
     """Draws `sel` on `ax` with its title (on two lines for a narrow axes) and labels."""
     within, consistent, judged = parity_panel(ax, sel, norm, cmap)
-    noise = f"; {consistent} of {judged} within 2σ" if judged else ""
-    ax.set_title(f"{title}:" + ("\n" if narrow else " ") +
-                 f"{within} of {len(sel)} within band{noise}", fontsize=8.5)
+    brk = "\n" if narrow else " "  # a narrow axes: title and each count on a line of its own
+    noise = f";{brk}{consistent} of {judged} within 2σ" if judged else ""
+    ax.set_title(f"{title}:" + brk + f"{within} of {len(sel)} within band{noise}",
+                 fontsize=8.5)
     ax.set_xlabel("published", fontsize=8)
     ax.set_ylabel("ours", fontsize=8)
     ax.tick_params(labelsize=7)
@@ -445,7 +446,7 @@ def parity_fig(data, out):
     from matplotlib.gridspec import GridSpec, GridSpecFromSubplotSpec
     norm, cmap = Normalize(vmin=25, vmax=45), plt.get_cmap("viridis")
     fig = plt.figure(figsize=(7.8, 6.6))
-    grid = GridSpec(2, 2, figure=fig, left=0.08, right=0.89, bottom=0.07, top=0.91,
+    grid = GridSpec(2, 2, figure=fig, left=0.08, right=0.89, bottom=0.07, top=0.87,
                     wspace=0.28, hspace=0.38)
     for k, panel in enumerate(par.get("panels", [])):
         sel = [p for p in pts if p["panel"] == panel]
