@@ -195,7 +195,7 @@ Budget judge(const std::vector<Summaries>& replicas, const std::vector<std::stri
             c.effects.push_back(std::move(e));
         }
         // The fidelity: quick = fast (1 + b); moving to fast changes our value by -b / (1 + b).
-        if (const auto it = bias.find(r.metric); it != bias.end() && it->second.mean) {
+        if (const auto it = bias.find({variant, metric}); it != bias.end() && it->second.mean) {
             const auto& bm = *it->second.mean;
             Effect e;
             e.label = "fidelity (fast)";

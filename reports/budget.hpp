@@ -34,7 +34,9 @@ Summaries read_replica(const std::string& results_dir, const std::vector<std::st
 // The fidelity's bias of a metric (noise::paired_bias): mean and 95 % interval, relative to the
 // quick value (fast / quick − 1, so quick = fast × (1 + b) and moving to fast changes a value by
 // −b / (1 + b)).
-using Bias = std::map<std::string, noise::MetricBias>;  // by metric name
+// By (variant, metric), as the noise model names them: a free-flow cell reads the free runs'
+// bias, not the baffle runs' of the same metric name.
+using Bias = std::map<std::pair<std::string, std::string>, noise::MetricBias>;
 
 namespace verdict {
 inline constexpr const char* kAgrees = "agrees";

@@ -287,7 +287,7 @@ void register_budget_command(CLI::App& app) {
             const auto a = label_path(o->bias[0], "--bias"), b = label_path(o->bias[1], "--bias");
             std::vector<std::string> names;
             for (const auto& c : exp::case_set({"bias"})) names.push_back(c.name);
-            for (auto& m : report::noise::paired_bias(a, b, names)) bias[m.metric] = m;
+            for (auto& m : report::noise::paired_bias(a, b, names)) bias[{m.variant, m.metric}] = m;
         }
         auto budget = report::budget::judge(reps, labels, stems, ref::reference_dir(), model, bias);
         // The command, with each folder named by what made it (no machine's path).

@@ -138,3 +138,36 @@ TEST(Budget, TheReportSectionListsWhatDoesNotAgree) {
     const std::string html = budget::html_of(budget::to_json(b), "budget.json");
     EXPECT_NE(html.find("<td>explained</td>"), std::string::npos) << html;
 }
+
+// The fidelity effect of a cell reads the bias of its own variant: Table 3's u_f is a free-flow
+// cell, so the free runs' bias (+10 %: moving to fast changes ours by -0.10/1.10 of it), not the
+// baffle runs' bias of the same metric name (-50 %).
+TEST(Budget, AFreeFlowCellReadsTheFreeRunsBias) {
+    const auto s1 = seed("mono-d10-a35", 1.10 * kUf, 1.00 * kUf, 1.0 * kHf, 1.0 * kHf);
+    const auto s2 = seed("mono-d10-a35", 1.11 * kUf, 1.005 * kUf, 1.0 * kHf, 1.0 * kHf);
+    auto bias_of = [](const std::string& variant, double b) {
+        noise::MetricBias m;
+        m.variant = variant;
+        m.metric = "u_f_max";
+        noise::MeanInterval mi;
+        mi.n = 8;
+        mi.mean = b;
+        mi.low = b - 0.01;
+        mi.high = b + 0.01;
+        m.mean = mi;
+        return m;
+    };
+    budget::Bias bias;
+    bias[{"free", "u_f_max"}] = bias_of("free", 0.10);
+    bias[{"baffle", "u_f_max"}] = bias_of("baffle", -0.50);
+    const budget::Budget b = budget::judge({s1, s2}, {"seed1", "seed2"}, {"mono-d10-a35"},
+                                           ref::reference_dir(), model(0.01, 0.02), bias);
+    const budget::Cell* u = cell(b, "mono-d10-a35", "Table 3", "u_f_max");
+    ASSERT_NE(u, nullptr);
+    const budget::Effect* fid = nullptr;
+    for (const auto& e : u->effects)
+        if (e.label == "fidelity (fast)") fid = &e;
+    ASSERT_NE(fid, nullptr);
+    ASSERT_TRUE(fid->mean);
+    EXPECT_NEAR(fid->mean->mean, -0.10 / 1.10 * 1.105, 1e-9);
+}
