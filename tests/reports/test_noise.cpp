@@ -21,8 +21,8 @@
 #include "noise.hpp"
 #include "reference.hpp"
 #include "reference_tables.hpp"
-#include "registry.hpp"
 #include "report.hpp"
+#include "run.hpp"
 #include "summary_stats.hpp"
 #include "tradeoff.hpp"
 
@@ -564,16 +564,37 @@ TEST(NoiseEquivalence, CountsCellsAgainstTheBinomialAndCatchesAShift) {
     fs::remove_all(d);
 }
 
-// `noise --bias fast=DIR paper=DIR` has no cases.csv to name the metrics: it compares the metrics
-// a reference's cases.csv holds, which must be the committed reference's metric columns.
-TEST(NoiseModelFile, FoldersOnlyBiasComparesTheReferencesMetricColumns) {
-    const auto ref =
-        bb::csv::read_file((fs::path(BB_SOURCE_DIR) / "reports/reference/cases.csv").string());
-    const auto start = std::find(ref.header.begin(), ref.header.end(), "end_reason");
-    ASSERT_NE(start, ref.header.end());
-    const std::vector<std::string> columns(start + 1, ref.header.end());
-    std::vector<std::string> compared;
-    for (const auto* m : bb::metrics::compared(bb::ref::reference_dir()))
-        compared.push_back(m->name);
-    EXPECT_EQ(compared, columns);
+// `noise --bias fast=DIR paper=DIR`: two results folders and no cases.csv to name the metrics.
+// The bias is then over the metrics a reference's cases.csv holds (metrics::compared): here
+// F_R1_peak of two baffle cases, 200 against 100 N and 110 against 100 N, mean +55 %.
+TEST(NoiseBias, TwoResultsFoldersArePairedOnTheReferencesMetrics) {
+    const fs::path dir = fs::temp_directory_path() / "bb_test_noise_two_folders";
+    fs::remove_all(dir);
+    const bb::exp::Fidelity f = bb::exp::load_fidelity("quick");
+    auto write = [&](const std::string& folder, const std::string& name, double force) {
+        bb::exp::RunRecord rec;
+        rec.series["t"] = {0, 1e-3};
+        rec.summary["F_R1_peak"] = force;
+        rec.attrs_num["wall_time"] = 1;
+        rec.attrs_num["particle_steps"] = 1;
+        rec.attrs_str["end_reason"] = "test";
+        fs::create_directories(dir / folder);
+        bb::exp::write_results((dir / folder / (name + ".h5")).string(), bb::exp::find_case(name),
+                               f, rec);
+    };
+    write("fast", "mono-d16-a25-baffle", 200);
+    write("fast", "mono-d10-a35-baffle", 110);
+    write("paper", "mono-d16-a25-baffle", 100);
+    write("paper", "mono-d10-a35-baffle", 100);
+    const auto bias =
+        nz::paired_bias({(dir / "fast").string(), "fast"}, {(dir / "paper").string(), "paper"},
+                        {"mono-d16-a25-baffle", "mono-d10-a35-baffle"});
+    const nz::MetricBias* force = nullptr;
+    for (const auto& b : bias)
+        if (b.variant == "baffle" && b.metric == "F_R1_peak") force = &b;
+    ASSERT_NE(force, nullptr) << "F_R1_peak not compared";
+    ASSERT_TRUE(force->mean);
+    EXPECT_EQ(force->mean->n, 2);
+    EXPECT_NEAR(force->mean->mean, 0.55, 1e-12);
+    fs::remove_all(dir);
 }
