@@ -51,6 +51,14 @@ set_tests_properties(slurm_integration PROPERTIES LABELS "unit;integration" TIME
 add_test(NAME portable_bits COMMAND ${CMAKE_SOURCE_DIR}/scripts/portable_bits.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(portable_bits PROPERTIES LABELS "heavy;portable" TIMEOUT 5400 RUN_SERIAL TRUE)
 
+# The engine still makes the committed reference's numbers: scripts/reference_bits.sh reruns one
+# reference case (mono-d16-a45-baffle, ~40 s) and needs every metric "the same number" in
+# `reference --compare`. It guards a speed-up that must keep the bits; not in CI (labels heavy
+# and reference: glibc's sin, cos and log pick their code for the CPU, so another machine may
+# differ; `ctest -L reference`).
+add_test(NAME reference_bits COMMAND ${CMAKE_SOURCE_DIR}/scripts/reference_bits.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(reference_bits PROPERTIES LABELS "heavy;reference" TIMEOUT 900)
+
 # reports/reference/width-check-two-periods.txt is what scripts/width_check_two_periods.py prints
 # from the committed reference, width check and noise model (a regenerated reference moves it).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)

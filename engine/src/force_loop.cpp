@@ -3,7 +3,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace bb::engine {
 
@@ -86,26 +89,64 @@ struct Kernel {
           L(in.periodic.length()),
           halfL(0.5 * L) {}
 
-    // Particle i against its list partners j > i.
-    [[gnu::always_inline]] void pairs(const Self& s, size_t b, Vec3& fi, Vec3& ti, ChunkSums& acc,
+    // The separation of particle i from list partner j (minimum image across the periodic
+    // bounds; positions stray at most half a skin out of the cell) and its square.
+    [[gnu::always_inline]] Vec3 separation(const Vec3& xi, size_t j, double& r2) const {
+        Vec3 d = xi - X[j];
+        if constexpr (Periodic) {
+            if (d.y > halfL) {
+                d.y -= L;
+            } else if (d.y < -halfL) {
+                d.y += L;
+            }
+        }
+        r2 = dot(d, d);
+        return d;
+    }
+
+    // Pass one over the chunk's list pairs, rows [a, b): which pairs touch. A pair whose
+    // spheres are apart loses its spring; the slots of the others are written to H in order,
+    // and a sentinel past the last. Without a branch on the test, which a flowing state makes
+    // a coin toss: the slot is written every time and the count moves by the test, and the
+    // spring is kept or zeroed through a mask. Returns the number of touching pairs.
+    [[gnu::always_inline]] size_t touching(size_t a, size_t b, int32_t* __restrict H) const {
+        const int64_t k0 = RS[a];
+        size_t n = 0;
+        for (size_t i = a; i < b; ++i) {
+            const Vec3 xi = X[i];
+            const double ri = R[i];
+            for (int64_t k = RS[i]; k < RS[i + 1]; ++k) {
+                const size_t j = static_cast<size_t>(NB[k]);
+                double r2;
+                separation(xi, j, r2);
+                const double rs = ri + R[j];
+                // The force loop's own test (NaN counts as touching, as it always did).
+                const bool touch = !(r2 >= rs * rs);
+                H[n] = static_cast<int32_t>(k - k0);
+                n += touch;
+                const uint64_t keep = 0 - static_cast<uint64_t>(touch);
+                Vec3& xi_k = XI[k];
+                xi_k.x = std::bit_cast<double>(std::bit_cast<uint64_t>(xi_k.x) & keep);
+                xi_k.y = std::bit_cast<double>(std::bit_cast<uint64_t>(xi_k.y) & keep);
+                xi_k.z = std::bit_cast<double>(std::bit_cast<uint64_t>(xi_k.z) & keep);
+            }
+        }
+        H[n] = std::numeric_limits<int32_t>::max();
+        return n;
+    }
+
+    // Pass two: particle i against its touching list partners j > i, H[h] onward (in list
+    // order, so every sum is taken in the order of a single pass).
+    [[gnu::always_inline]] void pairs(const Self& s, size_t b, int64_t k0, const int32_t* H,
+                                      size_t& h, Vec3& fi, Vec3& ti, ChunkSums& acc,
                                       ForceLoop::ChunkScratch& S) const {
-        for (int64_t k = RS[s.i]; k < RS[s.i + 1]; ++k) {
+        const int64_t end = RS[s.i + 1] - k0;
+        for (; H[h] < end; ++h) {
+            const int64_t k = k0 + H[h];
             const size_t j = static_cast<size_t>(NB[k]);
-            Vec3 d = s.x - X[j];
-            if constexpr (Periodic) {
-                // Minimum image; positions stray at most half a skin out of the cell.
-                if (d.y > halfL) {
-                    d.y -= L;
-                } else if (d.y < -halfL) {
-                    d.y += L;
-                }
-            }
-            const double r2 = dot(d, d);
+            double r2;
+            const Vec3 d = separation(s.x, j, r2);
             const double rs = s.r + R[j];
-            if (r2 >= rs * rs) {
-                XI[k] = Vec3{};  // apart: no spring
-                continue;
-            }
             contact<true>(s, j, 0, d, r2, rs, XI[k], b, fi, ti, acc, S);
         }
     }
@@ -239,10 +280,16 @@ struct Kernel {
             T[i] = Vec3{};
         }
         ChunkSums acc;
+        const int64_t k0 = RS[a];
+        const size_t slots = static_cast<size_t>(RS[b] - k0);
+        if (S.hits.size() < slots + 1) S.hits.resize(slots + slots / 8 + 1);
+        int32_t* H = S.hits.data();
+        touching(a, b, H);
+        size_t h = 0;
         for (size_t i = a; i < b; ++i) {
             const Self s{i, X[i], V[i], W[i], VP[i], WP[i], R[i], IR[i], IM[i], MAT[i]};
             Vec3 fi{}, ti{};
-            pairs(s, b, fi, ti, acc, S);
+            pairs(s, b, k0, H, h, fi, ti, acc, S);
             walls(s, fi, ti, acc, S);
             F[i] += fi;
             T[i] += ti;

@@ -69,6 +69,7 @@ class ForceLoop {
     };
     struct ChunkScratch {
         std::vector<Halo> halo;
+        std::vector<int32_t> hits;  // list slots (from the chunk's first) of the pairs in contact
         std::vector<WallLoad> loads;
         std::vector<double> diss_n, diss_t, diss_r;
         double elastic = 0, max_overlap = 0, wall_work = 0;
