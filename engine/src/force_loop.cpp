@@ -22,6 +22,7 @@ struct ChunkSums {
     StepDissipation pp_diss;  // particle–particle normal and tangential dissipation
     double pp_roll = 0, elastic = 0, wall_work = 0, max_ov = 0;
     long long contacts = 0;
+    long long pair_contacts = 0;  // of them, with list partners
 };
 
 // The state of particle i that its contacts read, loaded once.
@@ -135,6 +136,23 @@ struct Kernel {
         return n;
     }
 
+    // One pass instead (a chunk where most list pairs touch): particle i against all its list
+    // partners j > i, testing and evaluating each in turn, in the same order.
+    [[gnu::always_inline]] void pairs_one_pass(const Self& s, size_t b, Vec3& fi, Vec3& ti,
+                                               ChunkSums& acc, ForceLoop::ChunkScratch& S) const {
+        for (int64_t k = RS[s.i]; k < RS[s.i + 1]; ++k) {
+            const size_t j = static_cast<size_t>(NB[k]);
+            double r2;
+            const Vec3 d = separation(s.x, j, r2);
+            const double rs = s.r + R[j];
+            if (r2 >= rs * rs) {
+                XI[k] = Vec3{};  // apart: no spring
+                continue;
+            }
+            contact<true>(s, j, 0, d, r2, rs, XI[k], b, fi, ti, acc, S);
+        }
+    }
+
     // Pass two: particle i against its touching list partners j > i, H[h] onward (in list
     // order, so every sum is taken in the order of a single pass).
     [[gnu::always_inline]] void pairs(const Self& s, size_t b, int64_t k0, const int32_t* H,
@@ -184,6 +202,7 @@ struct Kernel {
                                         double q, double rs, Vec3& xi, size_t b, Vec3& fi, Vec3& ti,
                                         ChunkSums& acc, ForceLoop::ChunkScratch& S) const {
         ++acc.contacts;
+        if constexpr (Pair) ++acc.pair_contacts;
         Vec3 nn, vrel, vdamp;
         double delta, rstar, mstar, lj = 0;
         const Wall* wall = nullptr;
@@ -282,18 +301,31 @@ struct Kernel {
         ChunkSums acc;
         const int64_t k0 = RS[a];
         const size_t slots = static_cast<size_t>(RS[b] - k0);
-        if (S.hits.size() < slots + 1) S.hits.resize(slots + slots / 8 + 1);
-        int32_t* H = S.hits.data();
-        touching(a, b, H);
-        size_t h = 0;
-        for (size_t i = a; i < b; ++i) {
-            const Self s{i, X[i], V[i], W[i], VP[i], WP[i], R[i], IR[i], IM[i], MAT[i]};
-            Vec3 fi{}, ti{};
-            pairs(s, b, k0, H, h, fi, ti, acc, S);
-            walls(s, fi, ti, acc, S);
-            F[i] += fi;
-            T[i] += ti;
+        if (S.two_pass) {
+            if (S.hits.size() < slots + 1) S.hits.resize(slots + slots / 8 + 1);
+            int32_t* H = S.hits.data();
+            touching(a, b, H);
+            size_t h = 0;
+            for (size_t i = a; i < b; ++i) {
+                const Self s{i, X[i], V[i], W[i], VP[i], WP[i], R[i], IR[i], IM[i], MAT[i]};
+                Vec3 fi{}, ti{};
+                pairs(s, b, k0, H, h, fi, ti, acc, S);
+                walls(s, fi, ti, acc, S);
+                F[i] += fi;
+                T[i] += ti;
+            }
+        } else {
+            for (size_t i = a; i < b; ++i) {
+                const Self s{i, X[i], V[i], W[i], VP[i], WP[i], R[i], IR[i], IM[i], MAT[i]};
+                Vec3 fi{}, ti{};
+                pairs_one_pass(s, b, fi, ti, acc, S);
+                walls(s, fi, ti, acc, S);
+                F[i] += fi;
+                T[i] += ti;
+            }
         }
+        S.touch_share =
+            slots == 0 ? 0.0 : static_cast<double>(acc.pair_contacts) / static_cast<double>(slots);
         if constexpr (Ledger) {
             S.diss_n[0] += acc.pp_diss.normal;
             S.diss_t[0] += acc.pp_diss.tangential;
@@ -328,6 +360,7 @@ void ForceLoop::evaluate(const ForceInputs& in, size_t ncls) {
     for (int c = 0; c < kChunks; ++c) {
         ChunkScratch& S = scratch_[static_cast<size_t>(c)];
         S.halo.clear();
+        S.two_pass = S.touch_share < two_pass_below;
         S.loads.assign(in.walls.size(), WallLoad{});
         if constexpr (Ledger) {
             S.diss_n.assign(ncls, 0.0);

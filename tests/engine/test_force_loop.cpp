@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -96,64 +97,125 @@ double gap(const Bed& bed, size_t i, size_t j) {
 
 }  // namespace
 
+// Each way of the loop (two passes, one pass: ForceLoop::two_pass_below) on 1 and 2 threads.
 TEST(ForceLoop, EveryTouchingListPairIsOneContactAndApartPairsLoseTheirSprings) {
-    for (int threads : {1, 2}) {
-        Bed bed;
-        make_bed(bed, 9, 8, 9, 5);
-        const size_t n = bed.p.size();
-        // Every pair starts with a spring, as if each had touched at the last evaluation.
-        std::vector<Vec3>& xi = bed.list.springs();
-        for (Vec3& s : xi) s = Vec3{1e-7, -2e-7, 3e-7};
-        const std::vector<int64_t>& rs = bed.list.row_start();
-        const std::vector<int32_t>& nb = bed.list.neighbors();
-        long long touching = 0, apart = 0;
-        std::vector<char> any(n, 0);
-        for (size_t i = 0; i < n; ++i)
-            for (int64_t k = rs[i]; k < rs[i + 1]; ++k) {
-                const size_t j = static_cast<size_t>(nb[static_cast<size_t>(k)]);
-                if (gap(bed, i, j) < 0) {
-                    ++touching;
-                    any[i] = any[j] = 1;
-                } else {
-                    ++apart;
+    for (double two_pass_below : {2.0, 0.0})
+        for (int threads : {1, 2}) {
+            SCOPED_TRACE(two_pass_below > 1 ? "two passes" : "one pass");
+            Bed bed;
+            make_bed(bed, 9, 8, 9, 5);
+            const size_t n = bed.p.size();
+            // Every pair starts with a spring, as if each had touched at the last evaluation.
+            std::vector<Vec3>& xi = bed.list.springs();
+            for (Vec3& s : xi) s = Vec3{1e-7, -2e-7, 3e-7};
+            const std::vector<int64_t>& rs = bed.list.row_start();
+            const std::vector<int32_t>& nb = bed.list.neighbors();
+            long long touching = 0, apart = 0;
+            std::vector<char> any(n, 0);
+            for (size_t i = 0; i < n; ++i)
+                for (int64_t k = rs[i]; k < rs[i + 1]; ++k) {
+                    const size_t j = static_cast<size_t>(nb[static_cast<size_t>(k)]);
+                    if (gap(bed, i, j) < 0) {
+                        ++touching;
+                        any[i] = any[j] = 1;
+                    } else {
+                        ++apart;
+                    }
                 }
-            }
-        // The bed is what it is meant to be: both kinds plentiful.
-        ASSERT_GT(touching, static_cast<long long>(n));
-        ASSERT_GT(apart, touching);
+            // The bed is what it is meant to be: both kinds plentiful.
+            ASSERT_GT(touching, static_cast<long long>(n));
+            ASSERT_GT(apart, touching);
 
+            const std::vector<Wall> walls;
+            ForceInputs in{bed.p, bed.list, walls, bed.mats, 1e-6, bed.per, false, false, threads};
+            ForceLoop loop;
+            loop.two_pass_below = two_pass_below;
+            loop.set_chunks(n);
+            std::vector<WallLoad> loads;
+            EnergyLedger ledger;
+            const auto summary = loop.run(in, loads, ledger);
+            EXPECT_EQ(summary.contacts, touching) << threads << " thread(s)";
+
+            long long zeroed_apart = 0, kept_touching = 0;
+            for (size_t i = 0; i < n; ++i)
+                for (int64_t k = rs[i]; k < rs[i + 1]; ++k) {
+                    const size_t j = static_cast<size_t>(nb[static_cast<size_t>(k)]);
+                    const Vec3& s = xi[static_cast<size_t>(k)];
+                    const bool zero = s.x == 0 && s.y == 0 && s.z == 0;
+                    if (gap(bed, i, j) < 0) {
+                        kept_touching += !zero;
+                    } else {
+                        zeroed_apart += zero;
+                    }
+                }
+            EXPECT_EQ(zeroed_apart, apart) << threads << " thread(s)";
+            EXPECT_EQ(kept_touching, touching) << threads << " thread(s)";
+            // Forces: on exactly the particles with a touching pair.
+            long long forced_wrongly = 0, missing = 0;
+            for (size_t i = 0; i < n; ++i) {
+                const Vec3& f = bed.p.force[i];
+                const bool has = f.x != 0 || f.y != 0 || f.z != 0;
+                forced_wrongly += has && !any[i];
+                missing += !has && any[i];
+            }
+            EXPECT_EQ(forced_wrongly, 0) << threads << " thread(s)";
+            EXPECT_EQ(missing, 0) << threads << " thread(s)";
+        }
+}
+
+// The two ways give the same forces, torques and springs bit for bit, with rolling friction and
+// the ledger on (the other template branches), and the same ledger.
+TEST(ForceLoop, OnePassAndTwoPassesAreBitwiseTheSame) {
+    struct Out {
+        std::vector<Vec3> f, t, xi;
+        long long contacts = 0;
+        double elastic = 0, normal = 0, tangential = 0, rolling = 0;
+    };
+    auto run = [](double two_pass_below) {
+        Bed bed;
+        make_bed(bed, 9, 8, 9, 7);
+        bed.mats = glass(PairInput{0.5, 0.5, 0.05});
+        std::mt19937_64 rng(3);
+        std::uniform_real_distribution<double> U(-1, 1);
+        for (size_t i = 0; i < bed.p.size(); ++i) {
+            bed.p.vel[i] = bed.p.vel_pred[i] = Vec3{0.1 * U(rng), 0.1 * U(rng), 0.1 * U(rng)};
+            bed.p.omega[i] = bed.p.omega_pred[i] = Vec3{10 * U(rng), 10 * U(rng), 10 * U(rng)};
+            bed.p.omega_hat[i] = bed.p.omega[i] * (1 / norm(bed.p.omega[i]));
+        }
+        for (Vec3& s : bed.list.springs()) s = Vec3{1e-7 * U(rng), 1e-7 * U(rng), 1e-7 * U(rng)};
         const std::vector<Wall> walls;
-        ForceInputs in{bed.p, bed.list, walls, bed.mats, 1e-6, bed.per, false, false, threads};
+        ForceInputs in{bed.p, bed.list, walls, bed.mats, 1e-6, bed.per, true, true, 1};
         ForceLoop loop;
-        loop.set_chunks(n);
+        loop.two_pass_below = two_pass_below;
+        loop.set_chunks(bed.p.size());
         std::vector<WallLoad> loads;
         EnergyLedger ledger;
-        const auto summary = loop.run(in, loads, ledger);
-        EXPECT_EQ(summary.contacts, touching) << threads << " thread(s)";
-
-        long long zeroed_apart = 0, kept_touching = 0;
-        for (size_t i = 0; i < n; ++i)
-            for (int64_t k = rs[i]; k < rs[i + 1]; ++k) {
-                const size_t j = static_cast<size_t>(nb[static_cast<size_t>(k)]);
-                const Vec3& s = xi[static_cast<size_t>(k)];
-                const bool zero = s.x == 0 && s.y == 0 && s.z == 0;
-                if (gap(bed, i, j) < 0) {
-                    kept_touching += !zero;
-                } else {
-                    zeroed_apart += zero;
-                }
-            }
-        EXPECT_EQ(zeroed_apart, apart) << threads << " thread(s)";
-        EXPECT_EQ(kept_touching, touching) << threads << " thread(s)";
-        // Forces: on exactly the particles with a touching pair.
-        long long forced_wrongly = 0, missing = 0;
-        for (size_t i = 0; i < n; ++i) {
-            const Vec3& f = bed.p.force[i];
-            const bool has = f.x != 0 || f.y != 0 || f.z != 0;
-            forced_wrongly += has && !any[i];
-            missing += !has && any[i];
-        }
-        EXPECT_EQ(forced_wrongly, 0) << threads << " thread(s)";
-        EXPECT_EQ(missing, 0) << threads << " thread(s)";
-    }
+        Out o;
+        o.contacts = loop.run(in, loads, ledger).contacts;
+        o.f = bed.p.force;
+        o.t = bed.p.torque;
+        o.xi = bed.list.springs();
+        o.elastic = ledger.elastic;
+        o.normal = ledger.normal[0];
+        o.tangential = ledger.tangential[0];
+        o.rolling = ledger.rolling[0];
+        return o;
+    };
+    const Out two = run(2.0), one = run(0.0);
+    auto same = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+        long differ = 0;
+        for (size_t k = 0; k < a.size(); ++k)
+            differ += std::memcmp(&a[k], &b[k], sizeof(Vec3)) != 0;
+        return differ;
+    };
+    ASSERT_GT(two.contacts, 1000);
+    EXPECT_EQ(two.contacts, one.contacts);
+    EXPECT_EQ(same(two.f, one.f), 0);
+    EXPECT_EQ(same(two.t, one.t), 0);
+    EXPECT_EQ(same(two.xi, one.xi), 0);
+    EXPECT_EQ(std::memcmp(&two.elastic, &one.elastic, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&two.normal, &one.normal, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&two.tangential, &one.tangential, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&two.rolling, &one.rolling, sizeof(double)), 0);
+    EXPECT_NE(two.rolling, 0.0);
 }

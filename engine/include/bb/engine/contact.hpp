@@ -49,7 +49,7 @@ struct ContactForce {
 };
 
 // Rotates ξ into the plane normal to n, keeping its length (the contact plane has turned).
-inline Vec3 rotate_into_plane(const Vec3& xi, const Vec3& n) {
+[[gnu::always_inline]] inline Vec3 rotate_into_plane(const Vec3& xi, const Vec3& n) {
     const double before = dot(xi, xi);
     if (before == 0) return xi;
     const double hn = dot(xi, n);
@@ -71,10 +71,12 @@ inline Vec3 rotate_into_plane(const Vec3& xi, const Vec3& n) {
 // `elastic`.
 struct HertzMindlin {
     template <bool Ledger>
-    static ContactForce force(const PairConstants& P, const Vec3& n, double delta, double r_star,
-                              double m_star, const Vec3& v_rel, const Vec3& v_damp, Vec3& xi,
-                              double dt, StepDissipation* diss = nullptr,
-                              double* elastic = nullptr) {
+    [[gnu::always_inline]] static ContactForce force(const PairConstants& P, const Vec3& n,
+                                                     double delta, double r_star, double m_star,
+                                                     const Vec3& v_rel, const Vec3& v_damp,
+                                                     Vec3& xi, double dt,
+                                                     StepDissipation* diss = nullptr,
+                                                     double* elastic = nullptr) {
         ContactForce out;
         const double srd = std::sqrt(r_star * delta);
         const double sn = 2.0 * P.e_star * srd;

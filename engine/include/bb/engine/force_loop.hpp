@@ -53,6 +53,15 @@ class ForceLoop {
     template <class Law = HertzMindlin>
     ForceSummary run(const ForceInputs& in, std::vector<WallLoad>& loads, EnergyLedger& ledger);
 
+    // A chunk whose share of touching list pairs was below this at its last evaluation is
+    // evaluated in two passes: the touching pairs found first, without a branch on the test,
+    // then their contacts; at or above it in one, each pair tested and evaluated in turn. Both
+    // take every sum in the same order, so the choice moves no bit: it is for speed (two passes
+    // gain where most of the list is apart, as with quick's skin of 0.4 d, and lose where most
+    // of it touches, as with a skin of 0.1 d on a dense block; engine/README.md, "Force loop").
+    // Tests set it to 0 (always one pass) or above 1 (always two) to compare the two.
+    double two_pass_below = 1.0 / 3.0;
+
   private:
     template <class Law, bool Ledger>
     void dispatch(const ForceInputs& in, size_t ledger_classes);
@@ -70,6 +79,8 @@ class ForceLoop {
     struct ChunkScratch {
         std::vector<Halo> halo;
         std::vector<int32_t> hits;  // list slots (from the chunk's first) of the pairs in contact
+        double touch_share = 0;     // touching share of the chunk's list pairs, last evaluation
+        bool two_pass = true;       // this evaluation's way (two_pass_below)
         std::vector<WallLoad> loads;
         std::vector<double> diss_n, diss_t, diss_r;
         double elastic = 0, max_overlap = 0, wall_work = 0;
