@@ -12,9 +12,9 @@
 #
 # A speed-up that keeps the engine's bits (the same operations in the same order) passes; one that
 # reorders arithmetic, a build with another compiler, or a changed contact law fails, and with
-# them the committed reference must be regenerated (README, "The committed reference"). glibc's
-# sin, cos and log pick their code for the CPU (engine/README.md, "Threads and determinism"), so
-# on another machine a failure can also be that: not in CI for that reason.
+# them the committed reference must be regenerated (experiments/README.md, "The committed
+# reference"). glibc's sin, cos and log pick their code for the CPU (engine/README.md, "Threads
+# and determinism"), so on another machine a failure can also be that: not in CI for that reason.
 set -euo pipefail
 BUILD=$(cd "$1" && pwd)
 CASE=${2:-mono-d16-a45-baffle}
@@ -29,11 +29,13 @@ cd "$SRC"
     --json "$WORK/compare.json" >"$WORK/compare.log" 2>&1 ||
     { cat "$WORK/compare.log"; echo "reference_bits: FAIL: reference --compare failed"; exit 1; }
 cat "$WORK/compare.log"
-line=$(grep -E "^  $CASE " "$WORK/compare.log" || true)
-[[ -n $line ]] || { echo "reference_bits: FAIL: $CASE was not compared"; exit 1; }
-read -r _ same _ within _ outside _ nj _ <<<"$(echo "$line" | tr -s ' ' | sed 's/^ //; s/,//g')"
+# The counts of the comparison, from its JSON (one case compared, every metric "the same").
+read -r cases same within outside nj < <(python3 -c '
+import json, sys
+c = json.load(open(sys.argv[1]))["counts"]
+print(c["cases"], c["same"], c["within"], c["outside"], c["not_judged"])' "$WORK/compare.json")
 echo "reference_bits: $CASE: $same the same number, $within within the band, $outside outside, $nj not judged"
-if [[ $within != 0 || $outside != 0 || $nj != 0 || $same == 0 ]]; then
+if [[ $cases != 1 || $same == 0 || $within != 0 || $outside != 0 || $nj != 0 ]]; then
     echo "reference_bits: FAIL: $CASE no longer gives the committed reference's numbers"
     exit 1
 fi

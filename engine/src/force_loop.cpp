@@ -109,8 +109,8 @@ struct Kernel {
     // spheres are apart loses its spring; the slots of the others are written to H in order,
     // and a sentinel past the last. Without a branch on the test, which a flowing state makes
     // a coin toss: the slot is written every time and the count moves by the test, and the
-    // spring is kept or zeroed through a mask. Returns the number of touching pairs.
-    [[gnu::always_inline]] size_t touching(size_t a, size_t b, int32_t* __restrict H) const {
+    // spring is kept or zeroed through a mask.
+    [[gnu::always_inline]] void touching(size_t a, size_t b, int32_t* __restrict H) const {
         const int64_t k0 = RS[a];
         size_t n = 0;
         for (size_t i = a; i < b; ++i) {
@@ -133,7 +133,6 @@ struct Kernel {
             }
         }
         H[n] = std::numeric_limits<int32_t>::max();
-        return n;
     }
 
     // One pass instead (a chunk where most list pairs touch): particle i against all its list
@@ -287,6 +286,26 @@ struct Kernel {
         }
     }
 
+    // The particles of slots [a, b), each against its list partners (the touching ones of H in
+    // two passes, all of its row in one) and then its wall slots.
+    template <bool TwoPass>
+    [[gnu::always_inline]] void rows(size_t a, size_t b, int64_t k0, const int32_t* H,
+                                     ChunkSums& acc, ForceLoop::ChunkScratch& S) const {
+        size_t h = 0;
+        for (size_t i = a; i < b; ++i) {
+            const Self s{i, X[i], V[i], W[i], VP[i], WP[i], R[i], IR[i], IM[i], MAT[i]};
+            Vec3 fi{}, ti{};
+            if constexpr (TwoPass) {
+                pairs(s, b, k0, H, h, fi, ti, acc, S);
+            } else {
+                pairs_one_pass(s, b, fi, ti, acc, S);
+            }
+            walls(s, fi, ti, acc, S);
+            F[i] += fi;
+            T[i] += ti;
+        }
+    }
+
     // Every contact of the particles in slots [a, b). Static, with the kernel by value: its
     // restrict-qualified views are then known not to alias (member access through `this`
     // would be reloaded after every store).
@@ -303,26 +322,10 @@ struct Kernel {
         const size_t slots = static_cast<size_t>(RS[b] - k0);
         if (S.two_pass) {
             if (S.hits.size() < slots + 1) S.hits.resize(slots + slots / 8 + 1);
-            int32_t* H = S.hits.data();
-            touching(a, b, H);
-            size_t h = 0;
-            for (size_t i = a; i < b; ++i) {
-                const Self s{i, X[i], V[i], W[i], VP[i], WP[i], R[i], IR[i], IM[i], MAT[i]};
-                Vec3 fi{}, ti{};
-                pairs(s, b, k0, H, h, fi, ti, acc, S);
-                walls(s, fi, ti, acc, S);
-                F[i] += fi;
-                T[i] += ti;
-            }
+            touching(a, b, S.hits.data());
+            rows<true>(a, b, k0, S.hits.data(), acc, S);
         } else {
-            for (size_t i = a; i < b; ++i) {
-                const Self s{i, X[i], V[i], W[i], VP[i], WP[i], R[i], IR[i], IM[i], MAT[i]};
-                Vec3 fi{}, ti{};
-                pairs_one_pass(s, b, fi, ti, acc, S);
-                walls(s, fi, ti, acc, S);
-                F[i] += fi;
-                T[i] += ti;
-            }
+            rows<false>(a, b, k0, nullptr, acc, S);
         }
         S.touch_share =
             slots == 0 ? 0.0 : static_cast<double>(acc.pair_contacts) / static_cast<double>(slots);

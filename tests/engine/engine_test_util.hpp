@@ -5,12 +5,14 @@
 //     m*)
 // written here from the contact law of engine/README.md (paper Appendix Eq. 22), not from the
 // engine.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <vector>
 
 #include "bb/engine/materials.hpp"
+#include "bb/engine/neighbor_list.hpp"
 #include "bb/engine/simulation.hpp"
 
 namespace bbtest {
@@ -49,6 +51,23 @@ inline SimulationConfig threaded_chute_config(int threads, bool adaptive) {
     cfg.adaptive_threads = adaptive;
     cfg.ledger = true;
     return cfg;
+}
+
+// The cell grid over positions `pos` (largest radius rmax, the given skin and periodic bounds),
+// sized and sorted as a neighbour build does: returns the permutation, new slot -> old slot.
+inline std::vector<int32_t> sorted_grid(bb::engine::CellGrid& grid, const std::vector<Vec3>& pos,
+                                        double rmax, double skin,
+                                        const bb::engine::PeriodicY& per) {
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const Vec3& x : pos) {
+        lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+        hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+    }
+    const size_t n = pos.size();
+    grid.size(lo, hi, rmax, skin, n, per);
+    std::vector<int32_t> keep(n);
+    for (size_t i = 0; i < n; ++i) keep[i] = static_cast<int32_t>(i);
+    return grid.sort(keep, pos.data());
 }
 
 inline double sphere_mass(double r, double rho = kRho) {

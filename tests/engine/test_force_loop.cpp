@@ -73,16 +73,8 @@ void make_bed(Bed& bed, int nx, int ny, int nz, unsigned seed) {
             }
     bed.mats = glass(PairInput{0.5, 0.5, 0.0});
     // The engine's own order: slots sorted by cell, then the list built over them.
-    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (const Vec3& x : p.pos) {
-        lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
-        hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
-    }
     CellGrid grid;
-    grid.size(lo, hi, 1.05 * kR, bed.skin, n, bed.per);
-    std::vector<int32_t> keep(n);
-    for (size_t i = 0; i < n; ++i) keep[i] = static_cast<int32_t>(i);
-    const std::vector<int32_t> perm = grid.sort(keep, p.pos.data());
+    const std::vector<int32_t> perm = sorted_grid(grid, p.pos, 1.05 * kR, bed.skin, bed.per);
     p.permute(perm);
     bed.list.build(grid, p.pos.data(), p.radius.data(), n, bed.skin, perm, 1);
 }

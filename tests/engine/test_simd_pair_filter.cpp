@@ -64,20 +64,11 @@ TEST(SimdPairFilter, FlowingStateGivesTheScalarList) {
     per.on = true;
     per.lo = sim.config().y_lo;
     per.hi = sim.config().y_hi;
-    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
     double rmax = 0;
-    for (size_t i = 0; i < n; ++i) {
-        const Vec3 x = P.pos[i];
-        lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
-        hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
-        rmax = std::max(rmax, P.radius[i]);
-    }
+    for (size_t i = 0; i < n; ++i) rmax = std::max(rmax, P.radius[i]);
     const double skin = 0.005;
     bb::engine::CellGrid grid;
-    grid.size(lo, hi, rmax, skin, n, per);
-    std::vector<int32_t> keep(n);
-    for (size_t i = 0; i < n; ++i) keep[i] = static_cast<int32_t>(i);
-    const std::vector<int32_t> perm = grid.sort(keep, P.pos.data());
+    const std::vector<int32_t> perm = sorted_grid(grid, P.pos, rmax, skin, per);
     std::vector<Vec3> pos(n);
     std::vector<double> rad(n);
     for (size_t i = 0; i < n; ++i) {
